@@ -1,0 +1,108 @@
+# SPH-LSM: a LAMMPS plugin (sphlsmplugin.so) built against a LAMMPS 4Jul2026 source tree.
+#
+#   cmake -S . -B build -D LAMMPS_SOURCE_DIR=/path/to/lammps [-D LAMMPS_BUILD_DIR=/path/to/lammps/build]
+#   cmake --build build
+#
+# The Kokkos styles are compiled when that LAMMPS has KOKKOS (read from LAMMPS_BUILD_DIR's
+# CMakeCache.txt, or SPHLSM_KOKKOS=ON/OFF), against the same Kokkos installation.
+cmake_minimum_required(VERSION 3.20)
+project(sphlsm VERSION 0.1.0 LANGUAGES CXX)
+
+set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS 4Jul2026 source tree (the folder with src/ and cmake/)")
+set(LAMMPS_BUILD_DIR "" CACHE PATH "LAMMPS build folder (optional; its configuration is read)")
+set(SPHLSM_KOKKOS "AUTO" CACHE STRING "Build the /kk styles: AUTO (as LAMMPS), ON or OFF")
+set_property(CACHE SPHLSM_KOKKOS PROPERTY STRINGS AUTO ON OFF)
+
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/lammps.h")
+  message(FATAL_ERROR "LAMMPS_SOURCE_DIR='${LAMMPS_SOURCE_DIR}' is not a LAMMPS source tree (no src/lammps.h): "
+                      "pass -D LAMMPS_SOURCE_DIR=/path/to/lammps")
+endif()
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" _lmp_version REGEX "LAMMPS_VERSION")
+if(NOT _lmp_version MATCHES "4 Jul 2026")
+  message(WARNING "SPH-LSM is written for LAMMPS 4 Jul 2026; found ${_lmp_version}. Plugins have no ABI check.")
+endif()
+
+# What the LAMMPS build was configured with: the plugin must match it.
+set(_lmp_kokkos OFF)
+set(_lmp_sizes "SMALLBIG")
+set(_lmp_prec "DOUBLE")
+set(_lmp_layout "LEGACY")
+if(LAMMPS_BUILD_DIR)
+  if(NOT EXISTS "${LAMMPS_BUILD_DIR}/CMakeCache.txt")
+    message(FATAL_ERROR "LAMMPS_BUILD_DIR='${LAMMPS_BUILD_DIR}' has no CMakeCache.txt")
+  endif()
+  load_cache("${LAMMPS_BUILD_DIR}" READ_WITH_PREFIX LMP_ PKG_KOKKOS LAMMPS_SIZES KOKKOS_PREC KOKKOS_LAYOUT Kokkos_DIR)
+  if(LMP_PKG_KOKKOS)
+    set(_lmp_kokkos ON)
+  endif()
+  if(LMP_LAMMPS_SIZES)
+    string(TOUPPER "${LMP_LAMMPS_SIZES}" _lmp_sizes)
+  endif()
+  if(LMP_KOKKOS_PREC)
+    string(TOUPPER "${LMP_KOKKOS_PREC}" _lmp_prec)
+  endif()
+  if(LMP_KOKKOS_LAYOUT)
+    string(TOUPPER "${LMP_KOKKOS_LAYOUT}" _lmp_layout)
+  endif()
+  if(LMP_Kokkos_DIR AND NOT Kokkos_DIR)
+    set(Kokkos_DIR "${LMP_Kokkos_DIR}")
+  endif()
+endif()
+if(SPHLSM_KOKKOS STREQUAL "AUTO")
+  set(SPHLSM_KOKKOS ${_lmp_kokkos})
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(MPI_CXX_SKIP_MPICXX TRUE)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(OpenMP COMPONENTS CXX)
+
+set(SPHLSM_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src/USER-SPHLSM)
+set(_sources ${SPHLSM_SRC}/sphlsmplugin.cpp ${SPHLSM_SRC}/bond_sphlsm_spring.cpp ${SPHLSM_SRC}/fix_sphlsm_solid.cpp)
+set(_kokkos_sources ${SPHLSM_SRC}/bond_sphlsm_spring_kokkos.cpp ${SPHLSM_SRC}/fix_sphlsm_solid_kokkos.cpp)
+
+if(SPHLSM_KOKKOS)
+  find_package(Kokkos 5.1 REQUIRED)
+  set(CMAKE_CXX_STANDARD 20)    # Kokkos 5 requires C++20
+  list(APPEND _sources ${_kokkos_sources})
+endif()
+
+add_library(sphlsmplugin MODULE ${_sources})
+set_target_properties(sphlsmplugin PROPERTIES PREFIX "" SUFFIX ".so")
+target_include_directories(sphlsmplugin PRIVATE ${SPHLSM_SRC} ${LAMMPS_SOURCE_DIR}/src)
+target_compile_definitions(sphlsmplugin PRIVATE LAMMPS_${_lmp_sizes})
+target_link_libraries(sphlsmplugin PRIVATE MPI::MPI_CXX)
+if(OpenMP_CXX_FOUND)
+  target_compile_definitions(sphlsmplugin PRIVATE LAMMPS_OMP_COMPAT=4)
+endif()
+if(SPHLSM_KOKKOS)
+  # LAMMPS keeps these defines private to its own build: a Kokkos plugin must repeat them
+  target_include_directories(sphlsmplugin PRIVATE ${LAMMPS_SOURCE_DIR}/src/KOKKOS)
+  if(_lmp_prec STREQUAL "DOUBLE")
+    set(_prec DOUBLE_DOUBLE)
+  elseif(_lmp_prec STREQUAL "MIXED")
+    set(_prec SINGLE_DOUBLE)
+  else()
+    set(_prec SINGLE_SINGLE)
+  endif()
+  target_compile_definitions(sphlsmplugin PRIVATE LMP_KOKKOS LMP_KOKKOS_${_prec} LMP_KOKKOS_LAYOUT_${_lmp_layout})
+  target_link_libraries(sphlsmplugin PRIVATE Kokkos::kokkos)
+endif()
+if(APPLE)
+  target_link_options(sphlsmplugin PRIVATE "-Wl,-undefined,dynamic_lookup")
+else()
+  target_link_options(sphlsmplugin PRIVATE "-rdynamic")
+endif()
+target_compile_options(sphlsmplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# Tests of the formula header alone (no LAMMPS)
+add_executable(test_sphlsm_physics unittest/cpp/test_sphlsm_physics.cpp)
+target_include_directories(test_sphlsm_physics PRIVATE ${SPHLSM_SRC})
+
+message(STATUS "SPH-LSM: LAMMPS at ${LAMMPS_SOURCE_DIR}, Kokkos styles: ${SPHLSM_KOKKOS}, sizes ${_lmp_sizes}")

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""LSM force throughput against LAMMPS' own bond_style harmonic on the same
+Cubic-II lattice (two bond types, r0 = L and sqrt(2) L), in the same process.
+
+    python3 lsm_throughput.py [--n 21] [--steps 200] [--reps 3] [--out DIR] [--quick]
+
+Connections per second = connections x steps / (Bond time of the run).  Each
+variant runs in its own process (one Kokkos configuration per process), ours
+and the peer alternate inside it; medians of --reps runs are reported.
+Variants: plain 1 rank, plain 2 MPI ranks, /kk with 2 OpenMP threads.
+"""
+
+import argparse
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve()
+
+
+def bond_time(logfile):
+    """The 'Bond' row (avg time) of the last timing breakdown."""
+    rows = re.findall(r"^Bond\s+\|\s+([\d.eE+-]+)\s+\|\s+([\d.eE+-]+)", Path(logfile).read_text(), re.M)
+    return float(rows[-1][1])
+
+
+def worker(n, steps, reps, kk, logdir):
+    """Runs inside one process (under mpirun for the 2-rank variant)."""
+    sys.path.insert(0, str(HERE.parents[1] / "python"))
+    from lammps import lammps
+    from sphlsm.lattice import block
+
+    L, k = 0.01, 1.0e5
+    styles = {
+        "ours": dict(bond_style="sphlsm/spring", solid=True),
+        "peer": dict(bond_style="harmonic", solid=False,
+                     bond_coeffs=[f"bond_coeff 1 {k} {L}", f"bond_coeff 2 {k} {2 ** 0.5 * L}"]),
+    }
+    args = ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"] if kk else [])
+    out = {"ours": [], "peer": []}
+    nbonds = 0
+    for rep in range(reps):
+        for name, kw in styles.items():
+            log = os.path.join(logdir, f"{name}{rep}.log")
+            lmp = lammps(cmdargs=args + ["-log", log])
+            for c in block((n, n, n), L=L, **kw):
+                lmp.command(c)
+            lmp.commands_list(["displace_atoms all random 1e-4 1e-4 1e-4 1234 units box",
+                               "timestep 1e-7", "fix nve all nve", "thermo 0", "run 0",
+                               f"run {steps}"])
+            nbonds = lmp.extract_global("nbonds")
+            me = lmp.extract_setting("world_rank")
+            lmp.close()
+            if me == 0:
+                out[name].append(nbonds * steps / bond_time(log))
+    return out, nbonds
+
+
+def variant(label, n, steps, reps, kk=False, ranks=1):
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, str(HERE), "--worker", "--n", str(n), "--steps", str(steps), "--reps", str(reps),
+               "--logdir", tmp] + (["--kk"] if kk else [])
+        if ranks > 1:
+            cmd = ["mpirun", "-np", str(ranks), "--bind-to", "none"] + cmd
+        env = dict(os.environ, OMP_NUM_THREADS="2" if kk else "1", OMP_PROC_BIND="false")
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        if proc.returncode != 0:
+            raise RuntimeError(f"{label} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
+        res = json.loads(proc.stdout.strip().splitlines()[-1])
+    return {k: statistics.median(v) for k, v in res["rates"].items()}, res["nbonds"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=21)
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out")
+    ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--logdir", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.worker:
+        rates, nbonds = worker(a.n, a.steps, a.reps, a.kk, a.logdir)
+        if rates["ours"]:
+            print(json.dumps({"rates": rates, "nbonds": nbonds}))
+        return 0
+    if a.quick:
+        a.n, a.steps, a.reps = 11, 50, 1
+    plain, nb = variant("plain", a.n, a.steps, a.reps)
+    mpi, _ = variant("mpi", a.n, a.steps, a.reps, ranks=2)
+    kk, _ = variant("kk", a.n, a.steps, a.reps, kk=True)
+    unit = "connections/s"
+    metrics = [
+        {"name": "plain_1rank_vs_harmonic", "ours": plain["ours"], "peer": plain["peer"], "unit": unit},
+        {"name": "plain_2ranks_vs_harmonic", "ours": mpi["ours"], "peer": mpi["peer"], "unit": unit},
+        {"name": "kk_2threads_vs_harmonic_kk", "ours": kk["ours"], "peer": kk["peer"], "unit": unit},
+        {"name": "kk_2threads_vs_plain_2ranks", "ours": kk["ours"], "peer": mpi["ours"], "unit": unit},
+    ]
+    for m in metrics:
+        m["ratio"] = m["ours"] / m["peer"]
+    result = {"bench": "lsm_throughput", "machine": f"{platform.node()} {platform.processor() or platform.machine()} "
+              f"{os.cpu_count()} cores", "lattice": f"{a.n}^3 = {a.n ** 3} particles, {nb} connections",
+              "steps": a.steps, "reps": a.reps, "metrics": metrics}
+    if a.out:
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "bench.json").write_text(json.dumps(result, indent=2))
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,99 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef BOND_CLASS
+// clang-format off
+BondStyle(sphlsm/spring/kk,BondSPHLSMSpringKokkos<LMPDeviceType>);
+BondStyle(sphlsm/spring/kk/device,BondSPHLSMSpringKokkos<LMPDeviceType>);
+BondStyle(sphlsm/spring/kk/host,BondSPHLSMSpringKokkos<LMPHostType>);
+// clang-format on
+#else
+
+#ifndef LMP_BOND_SPHLSM_SPRING_KOKKOS_H
+#define LMP_BOND_SPHLSM_SPRING_KOKKOS_H
+
+#include "bond_sphlsm_spring.h"
+#include "kokkos_type.h"
+
+namespace LAMMPS_NS {
+
+struct TagSPHLSMSpringCount {};
+struct TagSPHLSMSpringFill {};
+struct TagSPHLSMSpringSort {};
+struct TagSPHLSMSpringCosines {};
+template <int EVFLAG> struct TagSPHLSMSpringForce {};
+
+/* ----------------------------------------------------------------------
+   The bond list is turned into per-atom rows (CSR) once per reneighboring;
+   each step every atom then gathers over its own connections, so forces
+   are written without atomics (each connection is evaluated from both
+   ends).  Rows hold owned atoms (newton_bond off) or owned + ghost atoms
+   (newton_bond on, ghost forces go back through the reverse comm).
+------------------------------------------------------------------------- */
+
+template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpring {
+ public:
+  typedef DeviceType device_type;
+  typedef ArrayTypes<DeviceType> AT;
+  typedef EV_FLOAT value_type;
+
+  BondSPHLSMSpringKokkos(class LAMMPS *);
+  ~BondSPHLSMSpringKokkos() override;
+  void compute(int, int) override;
+  void init_style() override;
+
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCount, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringFill, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringSort, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCosines, const int &) const;
+  template <int EVFLAG>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG>, const int &, EV_FLOAT &) const;
+
+ protected:
+  typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
+  typedef Kokkos::DualView<double *, Kokkos::LayoutRight, DeviceType> tdual_scalar;
+  typedef Kokkos::DualView<double *[6], Kokkos::LayoutRight, DeviceType> tdual_virial;
+
+  class NeighborKokkos *neighborKK;
+  typename AT::t_kkfloat_1d_3_lr_randomread x;
+  typename AT::t_kkfloat_1d_3_randomread v;
+  typename AT::t_kkacc_1d_3 f;
+  typename AT::t_int_1d_randomread type;
+  typename AT::t_kkfloat_1d_randomread rmass;
+  typename AT::t_kkfloat_1d_randomread mass;
+  typename AT::t_int_2d_lr bondlist;
+
+  // per-atom rows of the bond list
+  Kokkos::View<int *, DeviceType> d_count, d_row;
+  Kokkos::View<int *, DeviceType> d_partner, d_btype;
+  bigint csr_stamp;    // neighbor->ncalls of the list the rows were built from
+  int csr_nbond;       // its length
+  int ncsr;            // atoms with rows
+
+  tdual_vec3 k_cosine_sum;
+  typename tdual_vec3::t_dev d_cosine_sum;
+  Kokkos::View<double *, DeviceType> d_dt2;
+  tdual_scalar k_eatom;
+  tdual_virial k_vatom;
+  typename tdual_scalar::t_dev d_eatom;
+  typename tdual_virial::t_dev d_vatom;
+
+  Kokkos::DualView<double *, DeviceType> k_r0, k_weight;
+  Kokkos::DualView<double *[3], DeviceType> k_kglobal, k_bglobal;
+  typename Kokkos::DualView<double *, DeviceType>::t_dev d_r0, d_weight;
+  typename Kokkos::DualView<double *[3], DeviceType>::t_dev d_kglobal, d_bglobal;
+
+  int nlocal, newton_bond, rmass_flag, correction_on, damping_on, dt_on;
+  int eflag_global_on, eflag_atom_on, vflag_global_on, vflag_atom_on;
+
+  void grow_cosine_sum(int) override;
+  void build_rows();
+  void upload_tables();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

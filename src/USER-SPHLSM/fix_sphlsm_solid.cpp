@@ -1,0 +1,434 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Materials and global constants of one elastic body of the lattice
+   spring model (SPH-LSM paper, 9th SPHERIC workshop 2014, III-C), and its
+   stable time step (Eq. 25).  Formulas: sphlsm_physics.h.
+------------------------------------------------------------------------- */
+
+#include "fix_sphlsm_solid.h"
+
+#include "atom.h"
+#include "bond_sphlsm_spring.h"
+#include "citeme.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "integrate.h"
+#include "modify.h"
+#include "output.h"
+#include "pair.h"
+#include "update.h"
+
+#include "sphlsm_physics.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <unordered_set>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace SPHLSM_NS;
+
+static constexpr double BIG = 1.0e300;
+static constexpr double LATTICE_TOL = 0.01;    // allowed offset from the lattice, in units of L
+static constexpr int NCONST = 8;               // k_init, kg[3], b_init, bg[3] per type
+static constexpr int KEYBITS = 21;             // lattice index bits per direction
+
+static const char cite_sphlsm[] =
+    "SPH-LSM (lattice spring model coupled to SPH), plugin for LAMMPS\n\n"
+    "@InProceedings{SPHLSM2014,\n"
+    " note = {SPH-LSM: a lattice spring model coupled with weakly-compressible SPH, "
+    "applied to the impact of a minke whale with a tidal turbine},\n"
+    " booktitle = {Proceedings of the 9th International SPHERIC Workshop},\n"
+    " address = {Paris, France},\n"
+    " month = jun,\n"
+    " year = 2014\n"
+    "}\n\n";
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), lambda(1.0), ct(0.06), timestep_flag(0), lumped_mass(0), computed(0),
+    spring(nullptr)
+{
+  if (lmp->citeme) lmp->citeme->add(cite_sphlsm);
+  if (narg < 4) utils::missing_cmd_args(FLERR, "fix sphlsm/solid", error);
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = NSTATS;
+  array_flag = 1;
+  size_array_rows = atom->ntypes;
+  size_array_cols = NCONST;
+  global_freq = 1;
+  extscalar = extvector = extarray = 0;
+  restart_global = 1;
+  for (double &s : stats) s = 0.0;
+
+  material.assign(atom->ntypes + 1, Material{0.0, 0.0, 0.0, 0.0, 0});
+  constants.assign((atom->ntypes + 1) * NCONST, 0.0);
+
+  int nmat = 0;
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "material") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid material", error);
+      int lo, hi;
+      const char *types = arg[iarg + 1];
+      utils::bounds(FLERR, types, 1, atom->ntypes, lo, hi, error);
+      Material m{-1.0, -2.0, -1.0, 0.0, 1};
+      int have_E = 0, have_nu = 0, have_rho = 0;
+      iarg += 2;
+      while (iarg < narg) {
+        const char *key = arg[iarg];
+        if (strcmp(key, "E") && strcmp(key, "nu") && strcmp(key, "rho") && strcmp(key, "damping"))
+          break;
+        if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix sphlsm/solid material {}", key), error);
+        const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (strcmp(key, "E") == 0) {
+          if (val <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material E (Young's modulus) must be > 0, got {}", val);
+          m.E = val;
+          have_E = 1;
+        } else if (strcmp(key, "nu") == 0) {
+          if (val <= -1.0 || val >= 0.5)
+            error->all(FLERR, iarg + 1, "Fix sphlsm/solid material nu (Poisson's ratio) must be in (-1, 0.5), got {}", val);
+          m.nu = val;
+          have_nu = 1;
+        } else if (strcmp(key, "rho") == 0) {
+          if (val <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material rho (density) must be > 0, got {}", val);
+          m.rho = val;
+          have_rho = 1;
+        } else {
+          if (val < 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material damping (damping ratio) must be >= 0, got {}", val);
+          m.zeta = val;
+        }
+        iarg += 2;
+      }
+      if (!have_E || !have_nu || !have_rho)
+        error->all(FLERR, "Fix sphlsm/solid material {} needs E, nu and rho (missing:{}{}{})", types,
+                   have_E ? "" : " E", have_nu ? "" : " nu", have_rho ? "" : " rho");
+      for (int t = lo; t <= hi; t++) material[t] = m;
+      nmat++;
+    } else if (strcmp(arg[iarg], "lambda") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid lambda", error);
+      lambda = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (lambda <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid lambda must be > 0, got {}", lambda);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "ct") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid ct", error);
+      ct = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ct <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid ct must be > 0, got {}", ct);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "timestep") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid timestep", error);
+      timestep_flag = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "mass") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid mass", error);
+      if (strcmp(arg[iarg + 1], "lumped") == 0) lumped_mass = 1;
+      else if (strcmp(arg[iarg + 1], "keep") == 0) lumped_mass = 0;
+      else error->all(FLERR, iarg + 1, "Fix sphlsm/solid mass must be 'lumped' or 'keep', got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else
+      error->all(FLERR, iarg, "Unknown fix sphlsm/solid keyword {}", arg[iarg]);
+  }
+  if (nmat == 0) error->all(FLERR, "Fix sphlsm/solid needs at least one 'material TYPES E e nu n rho r'");
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSPHLSMSolid::setmask()
+{
+  int mask = 0;
+  if (timestep_flag) mask |= END_OF_STEP;
+  return mask;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::init()
+{
+  spring = dynamic_cast<BondSPHLSMSpring *>(force->bond);
+  if (!spring) error->all(FLERR, "Fix sphlsm/solid requires bond_style sphlsm/spring");
+  if (lumped_mass && !atom->rmass_flag)
+    error->all(FLERR, "Fix sphlsm/solid mass lumped requires per-atom masses: add 'fix ID all property/atom rmass'");
+  for (int t = 1; t <= atom->ntypes; t++)
+    if (material[t].set && material[t].zeta > 0.0 && !comm->ghost_velocity)
+      error->all(FLERR, "Fix sphlsm/solid damping of type {} requires 'comm_modify vel yes'", t);
+
+  if (!computed) lattice_setup();
+
+  for (int t = 1; t <= atom->ntypes; t++)
+    if (material[t].set) spring->set_material(t, &constants[t * NCONST + 1], &constants[t * NCONST + 5]);
+  spring->request_dt(1);
+}
+
+/* ----------------------------------------------------------------------
+   lattice statistics and constants of Eqs. 11-16, once per body
+------------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::lattice_setup()
+{
+  sync_lattice_to_host();
+
+  const int nlocal = atom->nlocal;
+  const int *amask = atom->mask;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const int *num_bond = atom->num_bond;
+  int **bond_type = atom->bond_type;
+  tagint **bond_atom = atom->bond_atom;
+  double **x = atom->x;
+  const int newton_bond = force->newton_bond;
+
+  // spacing L: the shortest rest length of the body's connections
+
+  double Lme = BIG;
+  for (int i = 0; i < nlocal; i++)
+    if (amask[i] & groupbit)
+      for (int m = 0; m < num_bond[i]; m++)
+        if (bond_type[i][m] > 0) Lme = MIN(Lme, spring->rest_length(bond_type[i][m]));
+  double L;
+  MPI_Allreduce(&Lme, &L, 1, MPI_DOUBLE, MPI_MIN, world);
+  if (L == BIG)
+    error->all(FLERR, "Fix sphlsm/solid group {} has no lattice connections: create them first (create_bonds many)", group->names[igroup]);
+
+  // connection counts: axial (L) and face diagonal (sqrt(2) L), each once
+
+  double counts[4] = {0.0, 0.0, 0.0, 0.0};    // particles, axial, diagonal, other
+  for (int i = 0; i < nlocal; i++) {
+    if (!(amask[i] & groupbit)) continue;
+    counts[0] += 1.0;
+    if (material[type[i]].set == 0)
+      error->one(FLERR, "Fix sphlsm/solid: atom {} of type {} has no material", tag[i], type[i]);
+    for (int m = 0; m < num_bond[i]; m++) {
+      if (bond_type[i][m] <= 0) continue;
+      if (!newton_bond && tag[i] > bond_atom[i][m]) continue;
+      const double r0 = spring->rest_length(bond_type[i][m]);
+      if (fabs(r0 - L) < LATTICE_TOL * L) counts[1] += 1.0;
+      else if (fabs(r0 - M_SQRT2 * L) < LATTICE_TOL * L) counts[2] += 1.0;
+      else counts[3] += 1.0;
+    }
+  }
+  double total[4];
+  MPI_Allreduce(counts, total, 4, MPI_DOUBLE, MPI_SUM, world);
+  if (total[3] > 0.0)
+    error->all(FLERR, "Fix sphlsm/solid: {} connections have a rest length that is neither L = {} nor sqrt(2) L: the Cubic-II lattice needs exactly these two", total[3], L);
+
+  // integer lattice coordinates of the body, gathered on every rank
+
+  double lo[3] = {BIG, BIG, BIG}, glo[3];
+  for (int i = 0; i < nlocal; i++)
+    if (amask[i] & groupbit)
+      for (int d = 0; d < 3; d++) lo[d] = MIN(lo[d], x[i][d]);
+  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, world);
+
+  const int64_t keymax = (int64_t(1) << KEYBITS) - 1;
+  auto key_of = [](int64_t a, int64_t b, int64_t c) { return (a << (2 * KEYBITS)) | (b << KEYBITS) | c; };
+  std::vector<int64_t> mykeys;
+  std::vector<int> myindex;    // local atom of each key
+  int offlattice = 0;
+  int64_t nvme[3] = {0, 0, 0};
+  for (int i = 0; i < nlocal; i++) {
+    if (!(amask[i] & groupbit)) continue;
+    int64_t ijk[3];
+    for (int d = 0; d < 3; d++) {
+      const double s = (x[i][d] - glo[d]) / L;
+      ijk[d] = std::llround(s);
+      if (fabs(s - ijk[d]) > LATTICE_TOL || ijk[d] > keymax) offlattice = 1;
+      nvme[d] = MAX(nvme[d], ijk[d]);
+    }
+    mykeys.push_back(key_of(ijk[0], ijk[1], ijk[2]));
+    myindex.push_back(i);
+  }
+  int anyoff;
+  MPI_Allreduce(&offlattice, &anyoff, 1, MPI_INT, MPI_MAX, world);
+  if (anyoff)
+    error->all(FLERR, "Fix sphlsm/solid: the atoms of group {} are not on an axis-aligned cubic lattice of spacing {}: the constants come from the undeformed lattice, so start from it or from a restart file (it stores them)", group->names[igroup], L);
+  int64_t nv[3];
+  MPI_Allreduce(nvme, nv, 3, MPI_INT64_T, MPI_MAX, world);
+  if (nv[0] < 1 || nv[1] < 1 || nv[2] < 1)
+    error->all(FLERR, "Fix sphlsm/solid needs a 3-D body at least one cube thick in each direction, got {} x {} x {} cubes", nv[0], nv[1], nv[2]);
+
+  const int nme = mykeys.size();
+  std::vector<int> recvcounts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&nme, 1, MPI_INT, recvcounts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + recvcounts[p - 1];
+  std::vector<int64_t> allkeys(displs.back() + recvcounts.back());
+  MPI_Allgatherv(mykeys.data(), nme, MPI_INT64_T, allkeys.data(), recvcounts.data(), displs.data(), MPI_INT64_T, world);
+  const std::unordered_set<int64_t> lattice(allkeys.begin(), allkeys.end());
+
+  // a cube exists where all 8 corners exist; it is named by its lowest corner
+
+  auto cube_at = [&](int64_t key) {
+    const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, c = key & keymax;
+    if (a < 0 || b < 0 || c < 0) return false;
+    for (int n = 0; n < 8; n++)
+      if (!lattice.count(key_of(a + (n & 1), b + ((n >> 1) & 1), c + ((n >> 2) & 1)))) return false;
+    return true;
+  };
+  double ncube = 0.0;
+  for (const int64_t key : lattice)
+    if (cube_at(key)) ncube += 1.0;
+
+  stats[NPART] = total[0];
+  stats[NAXIAL] = total[1];
+  stats[NDIAG] = total[2];
+  stats[NCUBE] = ncube;
+  stats[SPACING] = L;
+  stats[VOLUME] = ncube * L * L * L;
+  stats[SUML2] = total[1] * L * L + total[2] * 2.0 * L * L;
+  stats[EPSILON] = phys::lsm_epsilon(total[2], total[0]);
+  stats[NVX] = nv[0];
+  stats[NVY] = nv[1];
+  stats[NVZ] = nv[2];
+  if (ncube == 0.0) error->all(FLERR, "Fix sphlsm/solid: group {} forms no complete lattice cube", group->names[igroup]);
+
+  // constants per material (pressure -> force/area through nktv2p)
+
+  const phys::Vec3<double> nvv = {stats[NVX], stats[NVY], stats[NVZ]};
+  for (int t = 1; t <= atom->ntypes; t++) {
+    if (!material[t].set) continue;
+    const Material &m = material[t];
+    double *c = &constants[t * NCONST];
+    c[0] = phys::lsm_k_initial(m.E / force->nktv2p, m.nu, stats[SUML2], stats[EPSILON], stats[VOLUME], lambda);
+    c[4] = phys::lsm_b_initial(m.zeta, c[0], m.rho * L * L * L);
+    const auto kg = phys::lsm_k_global(c[0], nvv);
+    const auto bg = phys::lsm_k_global(c[4], nvv);
+    c[1] = kg.x; c[2] = kg.y; c[3] = kg.z;
+    c[5] = bg.x; c[6] = bg.y; c[7] = bg.z;
+  }
+
+  // lumped masses: each particle carries 1/8 of the volume of each cube it is a corner of
+
+  if (lumped_mass) {
+    double *rmass = atom->rmass;
+    int lonely = 0;
+    for (int n = 0; n < nme; n++) {
+      const int64_t key = mykeys[n];
+      const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, c = key & keymax;
+      int ncorner = 0;
+      for (int k = 0; k < 8; k++)
+        if (cube_at(key_of(a - (k & 1), b - ((k >> 1) & 1), c - ((k >> 2) & 1)))) ncorner++;
+      if (ncorner == 0) {
+        lonely++;
+        ncorner = 1;
+      }
+      const int i = myindex[n];
+      rmass[i] = material[type[i]].rho * L * L * L * ncorner / 8.0;
+    }
+    int nlonely;
+    MPI_Allreduce(&lonely, &nlonely, 1, MPI_INT, MPI_SUM, world);
+    if (nlonely && comm->me == 0)
+      error->warning(FLERR, "Fix sphlsm/solid: {} particles are corners of no cube; they get the mass of one corner", nlonely);
+    mark_mass_modified();
+  }
+
+  if (comm->me == 0)
+    utils::logmesg(lmp, "fix sphlsm/solid {}: {} particles, {} axial + {} diagonal connections, {} cubes "
+                   "({} x {} x {} box), L = {}, eps = {:.6g}\n", id, stats[NPART], stats[NAXIAL], stats[NDIAG],
+                   stats[NCUBE], nv[0], nv[1], nv[2], L, stats[EPSILON]);
+  computed = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSPHLSMSolid::dt_lsm()
+{
+  const double mine = spring ? spring->dt_squared_min() : BIG;
+  double dt2;
+  MPI_Allreduce(&mine, &dt2, 1, MPI_DOUBLE, MPI_MIN, world);
+  return dt2 < BIG ? ct * sqrt(dt2) : BIG;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::setup(int /*vflag*/)
+{
+  if (timestep_flag) reset_timestep(dt_lsm());
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::end_of_step()
+{
+  reset_timestep(dt_lsm());
+}
+
+/* ----------------------------------------------------------------------
+   set the MD time step as fix dt/reset does
+------------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::reset_timestep(double dt)
+{
+  if (dt >= BIG || dt == update->dt) return;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (utils::strmatch(update->integrate_style, "^respa")) update->integrate->reset_dt();
+  if (force->pair) force->pair->reset_dt();
+  for (const auto &ifix : modify->get_fix_list()) ifix->reset_dt();
+  output->reset_dt();
+}
+
+/* ----------------------------------------------------------------------
+   global scalar: dt_LSM of Eq. 25 at the last force computation
+------------------------------------------------------------------------- */
+
+double FixSPHLSMSolid::compute_scalar()
+{
+  return dt_lsm();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSPHLSMSolid::compute_vector(int n)
+{
+  return stats[n];
+}
+
+/* ----------------------------------------------------------------------
+   row = atom type - 1; columns: k_init, kg_x, kg_y, kg_z, b_init, bg_x, bg_y, bg_z
+------------------------------------------------------------------------- */
+
+double FixSPHLSMSolid::compute_array(int i, int j)
+{
+  return constants[(i + 1) * NCONST + j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::write_restart(FILE *fp)
+{
+  std::vector<double> list;
+  list.push_back(computed);
+  list.push_back(atom->ntypes);
+  list.insert(list.end(), stats, stats + NSTATS);
+  list.insert(list.end(), constants.begin(), constants.end());
+  if (comm->me == 0) {
+    const int size = list.size() * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::restart(char *buf)
+{
+  const auto *list = (double *) buf;
+  const int ntypes = static_cast<int>(list[1]);
+  if (ntypes != atom->ntypes) {
+    error->warning(FLERR, "Fix sphlsm/solid: restart has {} atom types, now {}: constants are recomputed", ntypes, atom->ntypes);
+    return;
+  }
+  computed = static_cast<int>(list[0]);
+  for (int n = 0; n < NSTATS; n++) stats[n] = list[2 + n];
+  for (std::size_t n = 0; n < constants.size(); n++) constants[n] = list[2 + NSTATS + n];
+}

@@ -1,0 +1,62 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sphlsm/solid,FixSPHLSMSolid);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPHLSM_SOLID_H
+#define LMP_FIX_SPHLSM_SOLID_H
+
+#include "fix.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixSPHLSMSolid : public Fix {
+ public:
+  FixSPHLSMSolid(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  double compute_array(int, int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  // lattice statistics of the body (seed section III-C), in compute_vector order
+  enum { NPART, NAXIAL, NDIAG, NCUBE, VOLUME, SUML2, EPSILON, SPACING, NVX, NVY, NVZ, NSTATS };
+
+ protected:
+  struct Material {
+    double E, nu, rho, zeta;    // as given: pressure units, -, mass/volume, -
+    int set;
+  };
+  std::vector<Material> material;    // per atom type [ntypes+1]
+  double lambda;                     // shape coefficient of Eq. 13
+  double ct;                         // time-step coefficient of Eq. 25
+  int timestep_flag;                 // 1: set the MD time step to dt_LSM every step
+  int lumped_mass;                   // 1: rmass = rho L^3 (corner cubes)/8 at the first run
+  int computed;                      // 1 once the constants exist (first run or restart)
+  double stats[NSTATS];
+  std::vector<double> constants;     // per type: k_init, kg[3], b_init, bg[3]
+  class BondSPHLSMSpring *spring;
+
+  void lattice_setup();
+  virtual void sync_lattice_to_host() {}
+  virtual void mark_mass_modified() {}
+  double dt_lsm();
+  void reset_timestep(double);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

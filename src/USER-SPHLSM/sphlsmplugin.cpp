@@ -1,0 +1,90 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS: registers the plain and the Kokkos styles.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#include "lammpsplugin.h"
+
+#include "error.h"
+#include "lammps.h"
+#include "version.h"
+
+#include "bond_sphlsm_spring.h"
+#include "fix_sphlsm_solid.h"
+
+#ifdef LMP_KOKKOS
+#include "bond_sphlsm_spring_kokkos.h"
+#include "fix_sphlsm_solid_kokkos.h"
+#endif
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+// A /kk style in a run without Kokkos would touch views that do not exist.
+void require_kokkos(LAMMPS *lmp, bool kokkos_style, const char *name)
+{
+  if (kokkos_style && !lmp->kokkos)
+    lmp->error->all(FLERR, "Style {} needs Kokkos: start LAMMPS with '-k on' (and '-sf kk'), or use the plain style", name);
+}
+
+template <class T, bool KK> void *bond_creator(void *ptr)
+{
+  auto *lmp = static_cast<LAMMPS *>(ptr);
+  require_kokkos(lmp, KK, "bond_style sphlsm/spring/kk");
+  return new T(lmp);
+}
+
+template <class T, bool KK> void *fix_creator(void *ptr, int narg, char **arg)
+{
+  auto *lmp = static_cast<LAMMPS *>(ptr);
+  require_kokkos(lmp, KK, "fix sphlsm/solid/kk");
+  return new T(lmp, narg, arg);
+}
+
+struct Registrar {
+  void *lmp, *handle;
+  lammpsplugin_regfunc reg;
+  void add(const char *style, const char *name, const char *info, lammpsplugin_factory1 *v1,
+           lammpsplugin_factory2 *v2) const
+  {
+    lammpsplugin_t p;
+    p.version = LAMMPS_VERSION;
+    p.style = style;
+    p.name = name;
+    p.info = info;
+    p.author = "SPH-LSM developers";
+    if (v1)
+      p.creator.v1 = v1;
+    else
+      p.creator.v2 = v2;
+    p.handle = handle;
+    (*reg)(&p, lmp);
+  }
+};
+
+}    // namespace
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  const Registrar r{lmp, handle, (lammpsplugin_regfunc) regfunc};
+
+  r.add("bond", "sphlsm/spring", "SPH-LSM lattice spring model connections",
+        (lammpsplugin_factory1 *) &bond_creator<BondSPHLSMSpring, false>, nullptr);
+  r.add("fix", "sphlsm/solid", "SPH-LSM elastic body: materials, constants, time step",
+        nullptr, (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMSolid, false>);
+
+#ifdef LMP_KOKKOS
+  // LAMMPS keeps the name pointers: they must be string literals
+  auto *bond_dev = (lammpsplugin_factory1 *) &bond_creator<BondSPHLSMSpringKokkos<LMPDeviceType>, true>;
+  auto *bond_host = (lammpsplugin_factory1 *) &bond_creator<BondSPHLSMSpringKokkos<LMPHostType>, true>;
+  auto *fix_dev = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMSolidKokkos<LMPDeviceType>, true>;
+  auto *fix_host = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMSolidKokkos<LMPHostType>, true>;
+  r.add("bond", "sphlsm/spring/kk", "SPH-LSM lattice spring model (Kokkos)", bond_dev, nullptr);
+  r.add("bond", "sphlsm/spring/kk/device", "SPH-LSM lattice spring model (Kokkos, device)", bond_dev, nullptr);
+  r.add("bond", "sphlsm/spring/kk/host", "SPH-LSM lattice spring model (Kokkos, host)", bond_host, nullptr);
+  r.add("fix", "sphlsm/solid/kk", "SPH-LSM elastic body (Kokkos)", nullptr, fix_dev);
+  r.add("fix", "sphlsm/solid/kk/device", "SPH-LSM elastic body (Kokkos, device)", nullptr, fix_dev);
+  r.add("fix", "sphlsm/solid/kk/host", "SPH-LSM elastic body (Kokkos, host)", nullptr, fix_host);
+#endif
+}

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""tools/devenv bench [--list] [--quick] [NAME...]
+
+Runs the bench/ scripts; each writes RESULTS/bench/NAME/bench.json ({"bench",
+"machine", "metrics": [{"name", "ours", "peer", "unit", "ratio"}]}, ratio =
+ours/peer, higher is better, both measured in the same run), then prints a
+table.  A benchmark registers by adding a line to BENCHES.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# name: (description, script)
+BENCHES = {
+    "lsm_throughput": ("LSM connections/s vs bond_style harmonic (plain, 2 ranks, kk 2 threads)",
+                       "bench/lsm_throughput.py"),
+}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("names", nargs="*")
+    ap.add_argument("--list", action="store_true")
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    if a.list:
+        for name, (desc, _) in BENCHES.items():
+            print(f"{name}\t{desc}")
+        return 0
+    unknown = [n for n in a.names if n not in BENCHES]
+    if unknown:
+        print(f"bench: unknown benchmark(s) {', '.join(unknown)}; --list names them", file=sys.stderr)
+        return 2
+    results = Path(os.environ.get("SPHLSM_RESULTS", ROOT / "build/results")).resolve() / "bench"
+    print(f"results: {results}")
+    rows, failed = [], 0
+    for name in a.names or BENCHES:
+        out = results / name
+        cmd = [sys.executable, str(ROOT / BENCHES[name][1]), "--out", str(out)] + (["--quick"] if a.quick else [])
+        if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode != 0 or not (out / "bench.json").exists():
+            print(f"bench: {name} failed", file=sys.stderr)
+            failed += 1
+            continue
+        rows.append(json.loads((out / "bench.json").read_text()))
+    print(f"\n{'bench':<16} {'metric':<30} {'ours':>11} {'peer':>11} {'unit':<15} {'ratio':>6}")
+    for r in rows:
+        for m in r["metrics"]:
+            print(f"{r['bench']:<16} {m['name']:<30} {m['ours']:11.4g} {m['peer']:11.4g} {m['unit']:<15} {m['ratio']:6.2f}")
+    print(f"\nbench.json files under {results}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,97 @@
+// Tests of sphlsm_physics.h alone: closed-form values, symmetries, clamps.
+// Exit status 0 when every check passes; each failure prints one line.
+
+#include "sphlsm_physics.h"
+
+#include <cmath>
+#include <cstdio>
+
+using namespace SPHLSM_NS::phys;
+
+static int failures = 0, checks = 0;
+
+static void close(const char *what, double got, double want, double rtol = 1e-14)
+{
+  checks++;
+  const double scale = std::fabs(want) > 1e-300 ? std::fabs(want) : 1.0;
+  if (!(std::fabs(got - want) <= rtol * scale)) {
+    std::printf("FAIL %s: got %.17g, want %.17g\n", what, got, want);
+    failures++;
+  }
+}
+
+int main()
+{
+  // Eq. 12: an infinite Cubic-II lattice has 6 diagonal connections per particle: x = 1/2
+  close("epsilon, infinite lattice", lsm_epsilon(6.0, 1.0), std::sqrt(2.0));
+  close("epsilon, 2x2x2 cube", lsm_epsilon(12.0, 8.0), 1.0 / (12.0 / 96.0 * std::sqrt(2.0)));
+
+  // Eqs. 11, 13: k = lambda 3 E eps V / (sum l^2 (1 - 2 nu))
+  close("k_initial", lsm_k_initial(1.0, 0.25, 2.0, 1.0, 1.0, 1.0), 3.0);
+  close("k_initial lambda", lsm_k_initial(2.0e7, 0.3, 5.0, 1.5, 0.25, 0.5),
+        0.5 * 3.0 * 2.0e7 * 1.5 * 0.25 / (5.0 * 0.4), 1e-13);
+
+  // Eqs. 14-16 for a 5 x 1 x 1 bounding box
+  const auto kg = lsm_k_global(1.0, Vec3<double>{5.0, 1.0, 1.0});
+  close("k_global x", kg.x, 5.0);
+  close("k_global y", kg.y, 0.6);
+  close("k_global z", kg.z, 0.6);
+  const auto kc = lsm_k_global(2.0, Vec3<double>{3.0, 3.0, 3.0});
+  close("k_global cube", kc.x + kc.y + kc.z, 6.0);
+
+  // damping of one connection: b = zeta 2 sqrt(k m / 2)
+  close("b_initial", lsm_b_initial(1.0, 2.0, 1.0), 2.0);
+  close("b_initial zero", lsm_b_initial(0.0, 2.0, 1.0), 0.0);
+
+  // Eqs. 8-10 summands, and the clamp against rounding
+  const auto c = lsm_abs_cosines(1.0, -2.0, 2.0, 3.0);
+  close("cos x", c.x, 1.0 / 3.0);
+  close("cos y", c.y, 2.0 / 3.0);
+  close("cos z", c.z, 2.0 / 3.0);
+  const auto cc = lsm_abs_cosines(1.0 + 1e-15, 0.0, 0.0, 1.0);
+  close("cos clamped", cc.x, 1.0, 0.0);
+  const auto c0 = lsm_abs_cosines(0.0, 0.0, 0.0, 0.0);
+  close("cos of coincident", c0.x + c0.y + c0.z, 0.0, 0.0);
+
+  // connection constants: average of the two corrected constants, weighted
+  const auto K = lsm_connection_constants(0.5, Vec3<double>{1.0, 2.0, 3.0}, Vec3<double>{2.0, 2.0, 2.0},
+                                          Vec3<double>{3.0, 2.0, 1.0}, Vec3<double>{1.0, 1.0, 1.0});
+  close("K x", K.x, 0.25 * (2.0 + 3.0));
+  close("K y", K.y, 0.25 * (4.0 + 2.0));
+  close("K z", K.z, 0.25 * (6.0 + 1.0));
+
+  // Eq. 5 with isotropic K is a central Hookean spring: F = -k (r - r0) n - b (dv.n) n
+  const Vec3<double> Ki = {4.0, 4.0, 4.0}, Bi = {0.5, 0.5, 0.5};
+  const double dx = 0.6, dy = 0.8, dz = 0.0, r = 1.0, r0 = 0.9;
+  const auto s = lsm_spring_force(Ki, Bi, dx, dy, dz, r, r0, 1.0, 0.0, 0.0);
+  const double vn = 0.6, mag = -(4.0 * 0.1 + 0.5 * vn);
+  close("central fx", s.f.x, mag * 0.6);
+  close("central fy", s.f.y, mag * 0.8);
+  close("central fz", s.f.z, 0.0);
+  close("energy", s.energy, 0.5 * 4.0 * 0.01);
+
+  // action = reaction: swapping the ends flips del and dv, and the force
+  const Vec3<double> Ka = {1.0, 7.0, 3.0}, Ba = {0.1, 0.2, 0.3};
+  const auto fa = lsm_spring_force(Ka, Ba, 0.3, -0.4, 1.2, std::sqrt(0.09 + 0.16 + 1.44), 1.1, 0.5, -0.2, 0.1);
+  const auto fb = lsm_spring_force(Ka, Ba, -0.3, 0.4, -1.2, std::sqrt(0.09 + 0.16 + 1.44), 1.1, -0.5, 0.2, -0.1);
+  close("antisymmetry x", fa.f.x, -fb.f.x);
+  close("antisymmetry y", fa.f.y, -fb.f.y);
+  close("antisymmetry z", fa.f.z, -fb.f.z);
+  close("energy symmetric", fa.energy, fb.energy);
+
+  // a connection at rest carries no force; coincident particles none either
+  const auto rest = lsm_spring_force(Ka, Ba, 0.0, 0.0, 2.0, 2.0, 2.0, 0.0, 0.0, 0.0);
+  close("at rest", std::fabs(rest.f.x) + std::fabs(rest.f.y) + std::fabs(rest.f.z), 0.0, 0.0);
+  const auto coinc = lsm_spring_force(Ka, Ba, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+  close("coincident", std::fabs(coinc.f.x) + std::fabs(coinc.f.y) + std::fabs(coinc.f.z), 0.0, 0.0);
+
+  // Eq. 25 argument: reduced mass over the largest directional constant
+  close("dt squared", lsm_dt_squared(2.0, 2.0, Vec3<double>{1.0, 4.0, 2.0}), 0.25);
+  close("dt squared unequal", lsm_dt_squared(1.0, 3.0, Vec3<double>{6.0, 1.0, 2.0}), 0.75 / 6.0);
+
+  // float instantiation compiles and agrees to float precision
+  close("float k_global", lsm_k_global(1.0f, Vec3<float>{5.0f, 1.0f, 1.0f}).y, 0.6, 1e-6);
+
+  std::printf("%d checks, %d failures\n", checks, failures);
+  return failures ? 1 : 0;
+}

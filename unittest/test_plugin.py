@@ -1,0 +1,61 @@
+"""The plugin loads with `plugin load` in lmp and in Python, registers the
+plain, /kk, /kk/device and /kk/host names of every style, and -sf kk picks the
+Kokkos forms."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import harness
+
+ROOT = Path(os.environ.get("SPHLSM_ROOT", Path(__file__).resolve().parents[1]))
+PLUGIN = ROOT / "build/plugin/sphlsmplugin.so"
+STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid")]
+SUFFIXES = ["", "/kk", "/kk/device", "/kk/host"]
+
+
+def no_autoload_env():
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    env.pop("LAMMPS_PLUGIN_PATH", None)
+    return env
+
+
+def test_plugin_load_in_lmp(tmp_path, need_kokkos):
+    (tmp_path / "in.load").write_text(f"plugin load {PLUGIN}\nplugin list\n")
+    proc = subprocess.run(["lmp", "-nocite", "-log", "none", "-in", "in.load"], cwd=tmp_path, env=no_autoload_env(),
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    for kind, name in STYLES:
+        for suffix in SUFFIXES:
+            assert f"{kind} style plugin {name}{suffix}\n" in proc.stdout
+
+
+def test_plugin_load_in_python(need_kokkos):
+    code = (f"from lammps import lammps\nl = lammps(cmdargs=['-nocite', '-log', 'none', '-screen', 'none'])\n"
+            f"assert not l.has_style('bond', 'sphlsm/spring')\n"
+            f"l.command('plugin load {PLUGIN}')\n"
+            + "".join(f"assert l.has_style('{k}', '{n}{s}'), '{k} {n}{s}'\n" for k, n in STYLES for s in SUFFIXES)
+            + "print('ok')\n")
+    proc = subprocess.run([sys.executable, "-c", code], env=no_autoload_env(), capture_output=True, text=True)
+    assert proc.stdout.strip() == "ok", proc.stdout + proc.stderr
+
+
+def test_suffix_kk_selects_kokkos_styles(need_kokkos):
+    from harness import lattice
+    cmds = lattice.block((3, 3, 3)) + ["run 0", "variable kk equal is_active(bond_style,sphlsm/spring/kk)",
+                                       "info fixes out log"]
+    res = harness.run("kk", cmds, variables=["kk"]).check()
+    assert res.variables["kk"] == 1.0
+    assert "style = sphlsm/solid/kk" in res.log
+    plain = harness.run("plain", cmds, variables=["kk"]).check()
+    assert plain.variables["kk"] == 0.0
+
+
+def test_kokkos_style_without_kokkos_is_an_error(need_kokkos):
+    from harness import lattice
+    cmds = [c.replace("bond_style sphlsm/spring", "bond_style sphlsm/spring/kk") for c in lattice.block((3, 3, 3))]
+    res = harness.run("plain", cmds + ["run 0"])
+    assert "needs Kokkos: start LAMMPS with '-k on'" in res.error
