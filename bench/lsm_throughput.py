@@ -51,14 +51,16 @@ def worker(n, steps, reps, kk, logdir):
             lmp = lammps(cmdargs=args + ["-log", log])
             for c in block((n, n, n), L=L, **kw):
                 lmp.command(c)
-            lmp.commands_list(["displace_atoms all random 1e-4 1e-4 1e-4 1234 units box",
-                               "timestep 1e-7", "fix nve all nve", "thermo 0", "run 0",
-                               f"run {steps}"])
+            lmp.commands_list(["thermo 0", "run 0", "displace_atoms all random 1e-4 1e-4 1e-4 1234 units box",
+                               "timestep 1e-7", "fix nve all nve", "run 0", f"run {steps}"])
             nbonds = lmp.extract_global("nbonds")
             me = lmp.extract_setting("world_rank")
+            lib = lmp.lib
             lmp.close()
             if me == 0:
                 out[name].append(nbonds * steps / bond_time(log))
+    lib.lammps_kokkos_finalize()    # not lmp.finalize(): it would end this Python too
+    lib.lammps_mpi_finalize()
     return out, nbonds
 
 

@@ -56,7 +56,12 @@ def main(jobfile, outfile):
         meta["error"] = str(exc)
     if me == 0:
         np.savez(outfile, meta=np.array(json.dumps(meta)), **out)
+    # this process runs one job: end Kokkos and MPI cleanly (not lmp.finalize(),
+    # which also finalizes the Python interpreter that is running this script)
+    lib = lmp.lib
     lmp.close()
+    lib.lammps_kokkos_finalize()
+    lib.lammps_mpi_finalize()
 
 
 if __name__ == "__main__":
