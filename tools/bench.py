@@ -7,14 +7,12 @@ ours/peer, higher is better, both measured in the same run), then prints a
 table.  A benchmark registers by adding a line to BENCHES.
 """
 
-import argparse
 import json
-import os
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+import registry
+from registry import ROOT
 
 # name: (description, script)
 BENCHES = {
@@ -24,21 +22,10 @@ BENCHES = {
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("names", nargs="*")
-    ap.add_argument("--list", action="store_true")
-    ap.add_argument("--quick", action="store_true")
-    a = ap.parse_args()
-    if a.list:
-        for name, (desc, _) in BENCHES.items():
-            print(f"{name}\t{desc}")
-        return 0
-    unknown = [n for n in a.names if n not in BENCHES]
-    if unknown:
-        print(f"bench: unknown benchmark(s) {', '.join(unknown)}; --list names them", file=sys.stderr)
-        return 2
-    results = Path(os.environ.get("SPHLSM_RESULTS", ROOT / "build/results")).resolve() / "bench"
-    print(f"results: {results}")
+    a, status = registry.parse(__doc__, "benchmark", BENCHES, "names")
+    if status is not None:
+        return status
+    results = registry.results_dir("bench")
     rows, failed = [], 0
     for name in a.names or BENCHES:
         out = results / name

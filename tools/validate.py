@@ -7,14 +7,12 @@ Runs the validation examples; each writes RESULTS/validate/CASE/summary.json
 table of all cases is printed.  A case registers by adding a line to CASES.
 """
 
-import argparse
 import json
-import os
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+import registry
+from registry import ROOT
 
 # name: (description, script, quick arguments, full arguments)
 CASES = {
@@ -26,21 +24,10 @@ CASES = {
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("cases", nargs="*", help="cases to run (default: all)")
-    ap.add_argument("--list", action="store_true", help="name the cases, one per line")
-    ap.add_argument("--quick", action="store_true", help="coarse levels only")
-    a = ap.parse_args()
-    if a.list:
-        for name, (desc, *_rest) in CASES.items():
-            print(f"{name}\t{desc}")
-        return 0
-    unknown = [c for c in a.cases if c not in CASES]
-    if unknown:
-        print(f"validate: unknown case(s) {', '.join(unknown)}; --list names them", file=sys.stderr)
-        return 2
-    results = Path(os.environ.get("SPHLSM_RESULTS", ROOT / "build/results")).resolve() / "validate"
-    print(f"results: {results}")
+    a, status = registry.parse(__doc__, "case", CASES, "cases")
+    if status is not None:
+        return status
+    results = registry.results_dir("validate")
     failed = 0
     summaries = []
     for name in a.cases or CASES:

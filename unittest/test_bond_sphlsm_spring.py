@@ -207,3 +207,44 @@ def test_needs_solid_fix():
     cmds = lattice.block((3, 3, 3))[:-1] + ["run 0"]
     res = harness.run("plain", cmds)
     assert "requires a fix sphlsm/solid that defines the materials" in res.error
+
+
+@pytest.fixture(scope="module")
+def moving_plain():
+    return run_moving("plain")
+
+
+def run_moving(mode):
+    """A vibrating block translating at 8 m/s across the middle of the box
+    (where 2 ranks split it): atoms migrate, lists are rebuilt, bonds follow."""
+    cmds = (lattice.block((8, 4, 4), L=L, materials=["material * E 1.0e7 nu 0.3 rho 1000 damping 0.1"],
+                          solid_args="timestep yes")
+            + ["run 0"] + lattice.perturb(0.02 * L, velocity=0.05)
+            + ["velocity all set 8.0 NULL NULL sum yes units box", "fix nve all nve",
+               "thermo_style custom step ebond", "variable eb equal ebond", "variable nb equal bonds",
+               "run 1000"])
+    return harness.run(mode, cmds, atoms=["x", "f"], bonds=True, variables=["eb", "nb"]).check()
+
+
+def test_bonds_follow_migrating_atoms(mode, moving_plain):
+    res = moving_plain if mode == "plain" else run_moving(mode)
+    ref = moving_plain
+    assert res.variables["nb"] == ref.variables["nb"] == sum(lattice.connection_counts(8, 4, 4))
+    assert np.array_equal(np.sort(res["bonds"], axis=0), np.sort(ref["bonds"], axis=0))
+    assert res["x"][:, 0].mean() > 0.035 + 0.6 * L    # a lattice plane crossed the mid-plane
+    assert np.abs(res["x"] - ref["x"]).max() <= 1e-9 * L
+    assert np.abs(res["f"] - ref["f"]).max() <= 1e-8 * np.abs(ref["f"]).max()
+
+
+def test_clamped_particles_stay_and_hold(mode):
+    """A clamp layer (type 2, not integrated) joined by lattice connections holds
+    a block pulled sideways: the clamp does not move, the block deflects."""
+    cmds = (lattice.block((6, 3, 3), L=L, ntypes=2, types_by_x=[(0, 2), (1, 1)],
+                          materials=["material * E 1.0e7 nu 0.3 rho 1000 damping 0.5"], solid_args="timestep yes")
+            + ["group clamp type 2", "group free type 1", "region end block 4.99 INF INF INF INF INF units lattice",
+               "group end region end", "fix pull end addforce 0.0 0.0 -5.0", "fix nve free nve",
+               "run 0", "variable z0 equal $(xcm(end,z))", "variable zc equal $(xcm(clamp,z))",
+               "run 3000", "variable dz equal v_z0-xcm(end,z)", "variable dzc equal v_zc-xcm(clamp,z)"])
+    res = harness.run(mode, cmds, variables=["dz", "dzc"]).check()
+    assert abs(res.variables["dzc"]) < 1e-15    # $(...) keeps 15 digits of z0
+    assert res.variables["dz"] > 1e-6

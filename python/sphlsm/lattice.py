@@ -72,5 +72,5 @@ def perturb(amplitude, seed=4711, velocity=0.0):
         cmds += [f"variable vx atom {velocity}*sin(300*y+1)",
                  f"variable vy atom {velocity}*cos(200*z)",
                  f"variable vz atom {velocity}*sin(250*x+2)",
-                 "velocity all set v_vx v_vy v_vz"]
+                 "velocity all set v_vx v_vy v_vz units box"]
     return cmds
