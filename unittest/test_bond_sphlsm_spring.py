@@ -1,7 +1,9 @@
-"""bond_style sphlsm/spring: the lattice spring force of the seed (Eqs. 5-10),
-against a hand-derived cube, an independent numpy implementation, Newton's
-third law, torque, energy, time step, newton on/off, restart and bad input."""
+"""bond_style sphlsm/spring, model paper: the lattice spring force of the seed
+(Eqs. 5-10), against a hand-derived cube, an independent numpy
+implementation, Newton's third law, torque, energy, time step, newton on/off,
+migration, restart and bad input."""
 
+import functools
 import math
 
 import numpy as np
@@ -13,12 +15,13 @@ from harness.reference_lsm import lsm_forces
 
 L = 0.01
 SQ2 = math.sqrt(2.0)
+paper_block = functools.partial(lattice.block, model="paper")
 
 
 def deformed_block(n, newton="on", damping=0.0, amplitude=0.05 * L, velocity=0.0, ntypes=1, **kw):
     """A block whose constants are taken at rest (first run 0), then deformed."""
     mats = kw.pop("materials", None) or [f"material * E 1.0e7 nu 0.3 rho 1000 damping {damping}"]
-    return (lattice.block(n, L=L, newton=newton, ntypes=ntypes, materials=mats, **kw)
+    return (paper_block(n, L=L, newton=newton, ntypes=ntypes, materials=mats, **kw)
             + solid.output_variables(ntypes) + ["run 0"]
             + lattice.perturb(amplitude, velocity=velocity)
             + ["thermo_style custom step ebond", "variable eb equal ebond", "run 0"])
@@ -45,7 +48,7 @@ def test_one_cube_stretched_by_hand(mode):
     y = 0, z = 0 feel f_x = kg_x S_x (L e + 2 dl c), f_y = f_z = kg_y S_y dl s
     (signs flip on the opposite faces)."""
     e = 0.01
-    cmds = (lattice.block((2, 2, 2), L=L) + solid.output_variables(1) + ["run 0"]
+    cmds = (paper_block((2, 2, 2), L=L) + solid.output_variables(1) + ["run 0"]
             + [f"displace_atoms all ramp x 0 {e * L} x 0 {L} units box", "run 0"])
     res = harness.run(mode, cmds, atoms=["x", "f"], variables=solid.variable_names(1)).check()
     stats, kg, _ = solid.tables(res, 1)
@@ -102,7 +105,7 @@ def test_torque_of_rotated_body(mode, record_property):
     off the lattice axes feels a net torque.  It vanishes for an isotropic
     constant (no local correction, cubic box: kg_x = kg_y = kg_z)."""
     def strained(rotate, correction):
-        cmds = (lattice.block((4, 4, 4), L=L, correction=correction) + ["run 0"]
+        cmds = (paper_block((4, 4, 4), L=L, correction=correction) + ["run 0"]
                 + ["displace_atoms all ramp x 0 0.0004 x 0 0.03 units box"]
                 + ([f"displace_atoms all rotate 0 0 0 1 2 3 {rotate} units box"] if rotate else []) + ["run 0"])
         return torque(harness.run(mode, cmds, atoms=["x", "f", "mass"]).check())
@@ -137,7 +140,7 @@ def test_time_step_limit(mode):
 
 
 def test_timestep_keyword_sets_dt(mode):
-    cmds = lattice.block((4, 4, 4), L=L, solid_args="timestep yes ct 0.05") + solid.output_variables(1) + [
+    cmds = paper_block((4, 4, 4), L=L, solid_args="timestep yes ct 0.05") + solid.output_variables(1) + [
         "variable dtnow equal dt", "fix nve all nve", "run 3"]
     res = harness.run(mode, cmds, variables=["dtnow", "dtlsm"]).check()
     assert res.variables["dtnow"] == pytest.approx(res.variables["dtlsm"], rel=1e-12)
@@ -149,7 +152,7 @@ def test_free_vibration_conserves_momentum_and_energy(mode):
     local correction and with a cubic bounding box (kg_x = kg_y = kg_z) every
     connection is a central Hookean spring, so the total energy is conserved to
     the accuracy of velocity Verlet."""
-    cmds = (lattice.block((4, 4, 4), L=L, correction=False, solid_args="timestep yes ct 0.05") + ["run 0"]
+    cmds = (paper_block((4, 4, 4), L=L, correction=False, solid_args="timestep yes ct 0.05") + ["run 0"]
             + lattice.perturb(0.02 * L)
             + ["compute ke all ke", "variable etot equal c_ke+ebond", "thermo_style custom step c_ke ebond v_etot",
                "thermo 10", "fix nve all nve", "run 0", "variable e0 equal $(v_etot)", "run 400",
@@ -164,7 +167,7 @@ def test_free_vibration_conserves_momentum_and_energy(mode):
 def test_restart_continues_exactly(tmp_path):
     base = deformed_block((4, 3, 3), damping=0.2, velocity=0.05)
     r1 = harness.run("plain", base + [f"write_restart {tmp_path}/a.restart"], atoms=["f"], bonds=True).check()
-    tail = ["fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000 damping 0.2", "comm_modify vel yes", "run 0"]
+    tail = ["fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000 damping 0.2 model paper", "comm_modify vel yes", "run 0"]
     r2 = harness.run("plain", ["atom_modify map array", f"read_restart {tmp_path}/a.restart"] + tail,
                      atoms=["f"], bonds=True).check()
     assert np.array_equal(r1["bonds"], r2["bonds"])
@@ -175,10 +178,10 @@ def test_data_file_keeps_lattice(tmp_path):
     """write_data/read_data keep connections and coefficients.  The constants of
     a body come from its undeformed lattice, so a deformed data file cannot give
     them back: that is a clear error (restart files carry the constants)."""
-    solid_fix = "fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000"
+    solid_fix = "fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000 model paper"
     reread = ["units si", "atom_style bond", "atom_modify map array", "bond_style sphlsm/spring",
               "pair_style zero 0.015", "read_data {}", "special_bonds lj/coul 1 1 1", "comm_modify vel yes", solid_fix]
-    rest = lattice.block((4, 3, 3)) + ["run 0", f"write_data {tmp_path}/rest.data"]
+    rest = paper_block((4, 3, 3)) + ["run 0", f"write_data {tmp_path}/rest.data"]
     r1 = harness.run("plain", rest + ["run 0"], atoms=["f", "x"], bonds=True).check()
     cmds = [c.format(f"{tmp_path}/rest.data") for c in reread] + ["run 0"]
     r2 = harness.run("plain", cmds, atoms=["f", "x"], bonds=True).check()
@@ -198,13 +201,13 @@ def test_data_file_keeps_lattice(tmp_path):
     ("bond_style sphlsm/spring stiff yes", "Unknown bond_style sphlsm/spring keyword stiff"),
 ])
 def test_bad_bond_input(line, message):
-    cmds = lattice.block((3, 3, 3)) + [line, "run 0"]
+    cmds = paper_block((3, 3, 3)) + [line, "run 0"]
     res = harness.run("plain", cmds)
     assert res.error is not None and message in res.error, res.error
 
 
 def test_needs_solid_fix():
-    cmds = lattice.block((3, 3, 3))[:-1] + ["run 0"]
+    cmds = paper_block((3, 3, 3))[:-1] + ["run 0"]
     res = harness.run("plain", cmds)
     assert "requires a fix sphlsm/solid that defines the materials" in res.error
 
@@ -217,7 +220,7 @@ def moving_plain():
 def run_moving(mode):
     """A vibrating block translating at 8 m/s across the middle of the box
     (where 2 ranks split it): atoms migrate, lists are rebuilt, bonds follow."""
-    cmds = (lattice.block((8, 4, 4), L=L, materials=["material * E 1.0e7 nu 0.3 rho 1000 damping 0.1"],
+    cmds = (paper_block((8, 4, 4), L=L, materials=["material * E 1.0e7 nu 0.3 rho 1000 damping 0.1"],
                           solid_args="timestep yes")
             + ["run 0"] + lattice.perturb(0.02 * L, velocity=0.05)
             + ["velocity all set 8.0 NULL NULL sum yes units box", "fix nve all nve",
@@ -239,7 +242,7 @@ def test_bonds_follow_migrating_atoms(mode, moving_plain):
 def test_clamped_particles_stay_and_hold(mode):
     """A clamp layer (type 2, not integrated) joined by lattice connections holds
     a block pulled sideways: the clamp does not move, the block deflects."""
-    cmds = (lattice.block((6, 3, 3), L=L, ntypes=2, types_by_x=[(0, 2), (1, 1)],
+    cmds = (paper_block((6, 3, 3), L=L, ntypes=2, types_by_x=[(0, 2), (1, 1)],
                           materials=["material * E 1.0e7 nu 0.3 rho 1000 damping 0.5"], solid_args="timestep yes")
             + ["group clamp type 2", "group free type 1", "region end block 4.99 INF INF INF INF INF units lattice",
                "group end region end", "fix pull end addforce 0.0 0.0 -5.0", "fix nve free nve",

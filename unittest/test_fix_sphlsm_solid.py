@@ -45,7 +45,7 @@ def test_global_constants(mode):
     E, nu, rho, zeta, lam = 2.0e7, 0.3, 1100.0, 0.2, 0.7
     mats = [f"material 1 E {E} nu {nu} rho {rho} damping {zeta}",
             f"material 2 E {2 * E} nu 0.25 rho {rho}"]
-    cmds = lattice.block((a, b, c), L=L, ntypes=2, types_by_x=[(3, 2)], materials=mats,
+    cmds = lattice.block((a, b, c), L=L, ntypes=2, types_by_x=[(3, 2)], materials=mats, model="paper",
                          solid_args=f"lambda {lam}") + solid.output_variables(2) + ["run 0"]
     res = harness.run(mode, cmds, variables=solid.variable_names(2)).check()
     stats, kg, bg = solid.tables(res, 2)
@@ -81,17 +81,18 @@ def test_restart_keeps_constants(tmp_path):
     (rotated) body must reuse them, not recompute them."""
     a, b, c = 5, 3, 3
     rfile = tmp_path / "solid.restart"
-    first = lattice.block((a, b, c)) + solid.output_variables(1) + [
+    first = lattice.block((a, b, c), model="paper") + solid.output_variables(1) + [
         "run 0", "displace_atoms all rotate 0 0 0 0 0 1 30 units box", f"write_restart {rfile}"]
     r1 = harness.run("plain", first, variables=solid.variable_names(1)).check()
-    again = ["atom_modify map array", f"read_restart {rfile}", "fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000",
+    again = ["atom_modify map array", f"read_restart {rfile}",
+             "fix solid all sphlsm/solid material * E 1.0e7 nu 0.3 rho 1000 model paper",
              "comm_modify vel yes"] + solid.output_variables(1) + ["run 0"]
     r2 = harness.run("plain", again, variables=solid.variable_names(1)).check()
     for name in solid.variable_names(1)[:-1]:
         assert r2.variables[name] == r1.variables[name], name
     # recomputing on the rotated body would have failed the lattice check
-    fresh = lattice.block((a, b, c))[:-1] + ["displace_atoms all rotate 0 0 0 0 0 1 30 units box",
-                                             lattice.block((a, b, c))[-1], "run 0"]
+    fresh = lattice.block((a, b, c), model="paper")
+    fresh = fresh[:-1] + ["displace_atoms all rotate 0 0 0 0 0 1 30 units box", fresh[-1], "run 0"]
     r3 = harness.run("plain", fresh)
     assert "not on an axis-aligned cubic lattice" in r3.error
 
@@ -147,4 +148,4 @@ def test_requires_spring_bond_style():
 
 def test_not_3d():
     res = harness.run("plain", lattice.block((4, 4, 1)) + ["run 0"])
-    assert "needs a 3-D body at least one cube thick" in res.error
+    assert "needs a 3-D body at least one cell thick" in res.error

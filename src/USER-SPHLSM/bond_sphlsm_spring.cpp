@@ -4,15 +4,20 @@
 ------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   Lattice spring model of the SPH-LSM paper (9th SPHERIC workshop, 2014),
-   section III-A/B: Hookean connections with per-direction, locally
-   corrected spring and damping constants.  Formulas: sphlsm_physics.h.
+   Lattice spring model of SPH-LSM.  Two models per atom type, both with
+   formulas in sphlsm_physics.h:
+   - paper: the seed's Hookean connections with per-direction, locally
+     corrected constants (9th SPHERIC workshop 2014, III-A/B), over the
+     bond list;
+   - cell: springs assembled per lattice cell plus a volumetric term per
+     cell (doc/sphlsm_model.rst), over the cells owned by local atoms.
 ------------------------------------------------------------------------- */
 
 #include "bond_sphlsm_spring.h"
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -37,9 +42,9 @@ static inline phys::Vec3<double> vec(const double *a)
 /* ---------------------------------------------------------------------- */
 
 BondSPHLSMSpring::BondSPHLSMSpring(LAMMPS *_lmp) :
-    Bond(_lmp), r0(nullptr), weight(nullptr), correction(1), ntypes_mat(0), kglobal(nullptr),
-    bglobal(nullptr), material_set(nullptr), damping(0), check_pending(1), cosine_sum(nullptr), nmax(0),
-    dt_flag(0), dt2_min(BIG)
+    Bond(_lmp), r0(nullptr), weight(nullptr), any_paper(0), any_cell(0), any_correction(0), damping(0),
+    check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
+    cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1)
 {
   comm_forward = 3;
   comm_reverse = 3;
@@ -57,10 +62,8 @@ BondSPHLSMSpring::~BondSPHLSMSpring()
     memory->destroy(r0);
     memory->destroy(weight);
   }
-  memory->destroy(kglobal);
-  memory->destroy(bglobal);
-  memory->destroy(material_set);
   memory->destroy(cosine_sum);
+  memory->destroy(cell_corner);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -68,7 +71,19 @@ BondSPHLSMSpring::~BondSPHLSMSpring()
 void BondSPHLSMSpring::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (check_pending)
+    check_materials(neighbor->nbondlist, [&](int n, int m) { return atom->type[neighbor->bondlist[n][m]]; });
+  dt2_min = BIG;
+  if (any_paper) compute_paper();
+  if (any_cell) compute_cells();
+}
 
+/* ----------------------------------------------------------------------
+   paper model over the bond list: cosine sums (Eqs. 8-10), then Eq. 5
+------------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::compute_paper()
+{
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
@@ -80,17 +95,16 @@ void BondSPHLSMSpring::compute(int eflag, int vflag)
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_bond = force->newton_bond;
+  const LSMMaterial *mat = material.data();
 
-  if (check_pending)
-    check_materials(nbondlist, [&](int n, int m) { return type[bondlist[n][m]]; });
+  // pass 1: direction-cosine sums, complete on ghosts after comm
 
-  // pass 1: direction-cosine sums of Eqs. 8-10, complete on ghosts after comm
-
-  if (correction) {
+  if (any_correction) {
     if (atom->nmax > nmax) grow_cosine_sum(atom->nmax);
     for (int i = 0; i < nall; i++) cosine_sum[i][0] = cosine_sum[i][1] = cosine_sum[i][2] = 0.0;
     for (int n = 0; n < nbondlist; n++) {
       const int i1 = bondlist[n][0], i2 = bondlist[n][1];
+      if (mat[type[i1]].model != LSM_PAPER) continue;
       const double delx = x[i1][0] - x[i2][0];
       const double dely = x[i1][1] - x[i2][1];
       const double delz = x[i1][2] - x[i2][2];
@@ -111,16 +125,17 @@ void BondSPHLSMSpring::compute(int eflag, int vflag)
   double dt2 = BIG;
   for (int n = 0; n < nbondlist; n++) {
     const int i1 = bondlist[n][0], i2 = bondlist[n][1], btype = bondlist[n][2];
-    const int t1 = type[i1], t2 = type[i2];
+    const LSMMaterial &m1 = mat[type[i1]], &m2 = mat[type[i2]];
+    if (m1.model != LSM_PAPER) continue;
     const double delx = x[i1][0] - x[i2][0];
     const double dely = x[i1][1] - x[i2][1];
     const double delz = x[i1][2] - x[i2][2];
     const double r = sqrt(delx * delx + dely * dely + delz * delz);
 
-    const auto s1 = correction ? phys::Vec3<double>{cosine_sum[i1][0], cosine_sum[i1][1], cosine_sum[i1][2]} : one;
-    const auto s2 = correction ? phys::Vec3<double>{cosine_sum[i2][0], cosine_sum[i2][1], cosine_sum[i2][2]} : one;
-    const auto K = phys::lsm_connection_constants(weight[btype], vec(kglobal[t1]), s1, vec(kglobal[t2]), s2);
-    const auto B = phys::lsm_connection_constants(weight[btype], vec(bglobal[t1]), s1, vec(bglobal[t2]), s2);
+    const auto s1 = m1.correction ? vec(cosine_sum[i1]) : one;
+    const auto s2 = m2.correction ? vec(cosine_sum[i2]) : one;
+    const auto K = phys::lsm_connection_constants(weight[btype], vec(m1.kg), s1, vec(m2.kg), s2);
+    const auto B = phys::lsm_connection_constants(weight[btype], vec(m1.bg), s1, vec(m2.bg), s2);
     double dvx = 0.0, dvy = 0.0, dvz = 0.0;
     if (damping) {
       dvx = v[i1][0] - v[i2][0];
@@ -141,29 +156,143 @@ void BondSPHLSMSpring::compute(int eflag, int vflag)
     }
     if (evflag) ev_tally_xyz(i1, i2, nlocal, newton_bond, out.energy, out.f.x, out.f.y, out.f.z, delx, dely, delz);
     if (dt_flag) {
-      const double m1 = rmass ? rmass[i1] : mass[t1];
-      const double m2 = rmass ? rmass[i2] : mass[t2];
-      dt2 = MIN(dt2, phys::lsm_dt_squared(m1, m2, K));
+      const double ma = rmass ? rmass[i1] : mass[type[i1]];
+      const double mb = rmass ? rmass[i2] : mass[type[i2]];
+      dt2 = MIN(dt2, phys::lsm_dt_squared(ma, mb, K));
     }
   }
-  dt2_min = dt2;
+  dt2_min = MIN(dt2_min, dt2);
 }
 
 /* ----------------------------------------------------------------------
-   every connection must join two atoms whose types have a material
+   cell model: the cells owned by local atoms, corners mapped to local or
+   ghost indices once per neighbor list build
 ------------------------------------------------------------------------- */
 
-void BondSPHLSMSpring::report_bad_material(int bad)
+void BondSPHLSMSpring::build_cells()
 {
-  int anybad;
-  MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
-  if (anybad && modify->get_fix_by_style("^sphlsm/solid").empty())
+  int icol, flag, ncols;
+  icol = atom->find_custom(CELL_PROPERTY, flag, ncols);
+  cell_dim = domain->dimension;
+  cell_nc = 1 << cell_dim;
+  if (icol < 0 || flag != 0 || ncols != cell_nc - 1)
+    error->all(FLERR, "Bond style sphlsm/spring model cell needs the per-atom array i2_{} with {} columns (fix property/atom)",
+               CELL_PROPERTY, cell_nc - 1);
+  int **cells = atom->iarray[icol];
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+
+  ncell = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (cells[i][0] > 0 && material[type[i]].model == LSM_CELL) ncell++;
+  if (ncell > maxcell) {
+    maxcell = ncell;
+    memory->destroy(cell_corner);
+    memory->create(cell_corner, maxcell, 8, "bond:cell_corner");
+  }
+  int missing = 0;
+  tagint missing_tag = 0;
+  int n = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (cells[i][0] <= 0 || material[type[i]].model != LSM_CELL) continue;
+    cell_corner[n][0] = i;
+    for (int c = 1; c < cell_nc; c++) {
+      const int j = atom->map(cells[i][c - 1]);
+      if (j < 0) {
+        missing = 1;
+        missing_tag = cells[i][c - 1];
+        cell_corner[n][c] = i;
+      } else
+        cell_corner[n][c] = domain->closest_image(i, j);
+    }
+    n++;
+  }
+  int anymissing;
+  MPI_Allreduce(&missing, &anymissing, 1, MPI_INT, MPI_MAX, world);
+  if (anymissing) {
+    if (missing)
+      error->one(FLERR, "Bond style sphlsm/spring: cell corner atom {} is not on this rank or its ghosts: "
+                 "the ghost cutoff must reach sqrt({}) L (comm_modify cutoff)", missing_tag, cell_dim);
+    error->all(FLERR, "Bond style sphlsm/spring: cell corners missing");
+  }
+  cell_stamp = neighbor->ncalls;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::compute_cells()
+{
+  if (cell_stamp != neighbor->ncalls) build_cells();
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const int *type = atom->type;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const LSMMaterial *mat = material.data();
+  const double inv_nc = 1.0 / cell_nc;
+
+  double dt2 = BIG;
+  for (int n = 0; n < ncell; n++) {
+    const int *corner = cell_corner[n];
+    phys::Vec3<double> xc[8], vc[8], fc[8];
+    phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
+    double ba = 0.0, bd = 0.0, mmin = BIG;
+    for (int c = 0; c < cell_nc; c++) {
+      const int i = corner[c];
+      xc[c] = vec(x[i]);
+      vc[c] = damping ? vec(v[i]) : phys::Vec3<double>{0.0, 0.0, 0.0};
+      const LSMMaterial &m = mat[type[i]];
+      cc.k_axial += m.cell_k[0] * inv_nc;    // a cell takes the mean of its corners' materials
+      cc.k_diag += m.cell_k[1] * inv_nc;
+      cc.k_vol += m.cell_k[2] * inv_nc;
+      ba += m.cell_b[0] * inv_nc;
+      bd += m.cell_b[1] * inv_nc;
+      mmin = MIN(mmin, rmass ? rmass[i] : mass[type[i]]);
+    }
+    const double L = mat[type[corner[0]]].L;
+    const auto out = cell_dim == 3 ? phys::lsm_cell_forces<double, 3>(xc, vc, cc, ba, bd, L, fc)
+                                   : phys::lsm_cell_forces<double, 2>(xc, vc, cc, ba, bd, L, fc);
+    for (int c = 0; c < cell_nc; c++) {
+      const int i = corner[c];
+      f[i][0] += fc[c].x;
+      f[i][1] += fc[c].y;
+      f[i][2] += fc[c].z;
+    }
+    if (evflag) {
+      // a cell is computed once, by the rank owning corner 0 (local)
+      if (eflag_global) energy += out.energy;
+      if (vflag_global)
+        for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
+      for (int c = 0; c < cell_nc; c++) {
+        if (eflag_atom) eatom[corner[c]] += out.energy * inv_nc;
+        if (vflag_atom)
+          for (int k = 0; k < 6; k++) vatom[corner[c]][k] += out.virial[k] * inv_nc;
+      }
+    }
+    if (dt_flag) dt2 = MIN(dt2, 0.5 * mmin / phys::lsm_cell_stiffness_bound(cc, L, cell_dim));
+  }
+  dt2_min = MIN(dt2_min, dt2);
+}
+
+/* ----------------------------------------------------------------------
+   every connection must join two atoms of types with the same model
+------------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::report_bad_material(int missing, int mixed)
+{
+  int bad[2] = {missing, mixed}, anybad[2];
+  MPI_Allreduce(bad, anybad, 2, MPI_INT, MPI_MAX, world);
+  if (anybad[0] && modify->get_fix_by_style("^sphlsm/solid").empty())
     error->all(FLERR, "Bond style sphlsm/spring requires a fix sphlsm/solid that defines the materials");
-  if (anybad)
+  if (anybad[0])
     error->all(FLERR,
                "Bond style sphlsm/spring: atom type {} is in a lattice connection but has no "
                "material; add 'material {} E ... nu ... rho ...' to a fix sphlsm/solid",
-               anybad, anybad);
+               anybad[0], anybad[0]);
+  if (anybad[1])
+    error->all(FLERR, "Bond style sphlsm/spring: a connection of atom type {} joins two elastic models (paper and cell): one body, one model", anybad[1]);
   check_pending = 0;
 }
 
@@ -171,15 +300,7 @@ void BondSPHLSMSpring::report_bad_material(int bad)
 
 void BondSPHLSMSpring::settings(int narg, char **arg)
 {
-  int iarg = 0;
-  while (iarg < narg) {
-    if (strcmp(arg[iarg], "correction") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "bond_style sphlsm/spring correction", error);
-      correction = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else
-      error->all(FLERR, iarg, "Unknown bond_style sphlsm/spring keyword {}", arg[iarg]);
-  }
+  if (narg > 0) error->all(FLERR, "Unknown bond_style sphlsm/spring keyword {}: the model is chosen in fix sphlsm/solid", arg[0]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -225,41 +346,28 @@ void BondSPHLSMSpring::coeff(int narg, char **arg)
 void BondSPHLSMSpring::init_style()
 {
   check_pending = 1;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void BondSPHLSMSpring::grow_material_tables()
-{
-  const int n = atom->ntypes;
-  if (n <= ntypes_mat) return;
-  memory->grow(kglobal, n + 1, 3, "bond:kglobal");
-  memory->grow(bglobal, n + 1, 3, "bond:bglobal");
-  memory->grow(material_set, n + 1, "bond:material_set");
-  for (int t = ntypes_mat + 1; t <= n; t++) {
-    kglobal[t][0] = kglobal[t][1] = kglobal[t][2] = 0.0;
-    bglobal[t][0] = bglobal[t][1] = bglobal[t][2] = 0.0;
-    material_set[t] = 0;
-  }
-  if (ntypes_mat == 0) material_set[0] = 0;
-  ntypes_mat = n;
+  cell_stamp = -1;
 }
 
 /* ----------------------------------------------------------------------
-   global spring and damping constants per direction of one atom type
+   the elastic model and constants of one atom type
 ------------------------------------------------------------------------- */
 
-void BondSPHLSMSpring::set_material(int itype, const double *kg, const double *bg)
+void BondSPHLSMSpring::set_material(int itype, const LSMMaterial &m)
 {
-  grow_material_tables();
-  for (int d = 0; d < 3; d++) {
-    kglobal[itype][d] = kg[d];
-    bglobal[itype][d] = bg[d];
+  if ((int) material.size() < atom->ntypes + 1) material.resize(atom->ntypes + 1, LSMMaterial{});
+  material[itype] = m;
+  any_paper = any_cell = any_correction = damping = 0;
+  for (const auto &mt : material) {
+    if (mt.model == LSM_PAPER) any_paper = 1;
+    if (mt.model == LSM_PAPER && mt.correction) any_correction = 1;
+    if (mt.model == LSM_CELL) any_cell = 1;
+    for (int d = 0; d < 3; d++)
+      if (mt.bg[d] != 0.0) damping = 1;
+    if (mt.cell_b[0] != 0.0 || mt.cell_b[1] != 0.0) damping = 1;
   }
-  material_set[itype] = 1;
-  damping = 0;
-  for (int t = 1; t <= ntypes_mat; t++)
-    if (bglobal[t][0] != 0.0 || bglobal[t][1] != 0.0 || bglobal[t][2] != 0.0) damping = 1;
+  if (any_cell && !force->newton)
+    error->all(FLERR, "Bond style sphlsm/spring model cell needs 'newton on' (or newton_bond on): cells on other ranks add forces to ghost corners");
   check_pending = 1;
 }
 
@@ -303,44 +411,32 @@ void BondSPHLSMSpring::read_restart(FILE *fp)
 
 /* ---------------------------------------------------------------------- */
 
-void BondSPHLSMSpring::write_restart_settings(FILE *fp)
-{
-  fwrite(&correction, sizeof(int), 1, fp);
-}
-
-/* ---------------------------------------------------------------------- */
-
-void BondSPHLSMSpring::read_restart_settings(FILE *fp)
-{
-  if (comm->me == 0) utils::sfread(FLERR, &correction, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&correction, 1, MPI_INT, 0, world);
-}
-
-/* ---------------------------------------------------------------------- */
-
 void BondSPHLSMSpring::write_data(FILE *fp)
 {
   for (int i = 1; i <= atom->nbondtypes; i++) fprintf(fp, "%d %.15g %.15g\n", i, r0[i], weight[i]);
 }
 
 /* ----------------------------------------------------------------------
-   energy and the force component along the connection, from the cosine
-   sums of the last compute(); no damping (no velocities here)
+   paper model: energy and the force component along the connection, from
+   the cosine sums of the last compute(), no damping; cell model: 0 (its
+   connections have no force of their own)
 ------------------------------------------------------------------------- */
 
 double BondSPHLSMSpring::single(int btype, double rsq, int i, int j, double &fforce)
 {
   fforce = 0.0;
-  if (!material_set || atom->type[i] > ntypes_mat || atom->type[j] > ntypes_mat) return 0.0;
+  const int ti = atom->type[i], tj = atom->type[j];
+  if (ti >= (int) material.size() || tj >= (int) material.size()) return 0.0;
+  const LSMMaterial &mi = material[ti], &mj = material[tj];
+  if (mi.model != LSM_PAPER || mj.model != LSM_PAPER) return 0.0;
   double **x = atom->x;
   const double delx = x[i][0] - x[j][0], dely = x[i][1] - x[j][1], delz = x[i][2] - x[j][2];
   const double r = sqrt(rsq);
   const phys::Vec3<double> one = {1.0, 1.0, 1.0};
-  const bool have_s = correction && cosine_sum && i < nmax && j < nmax;
-  const auto s1 = have_s ? vec(cosine_sum[i]) : one;
-  const auto s2 = have_s ? vec(cosine_sum[j]) : one;
-  const auto K = phys::lsm_connection_constants(weight[btype], vec(kglobal[atom->type[i]]), s1,
-                                                vec(kglobal[atom->type[j]]), s2);
+  const bool have_s = cosine_sum && i < nmax && j < nmax;
+  const auto s1 = (have_s && mi.correction) ? vec(cosine_sum[i]) : one;
+  const auto s2 = (have_s && mj.correction) ? vec(cosine_sum[j]) : one;
+  const auto K = phys::lsm_connection_constants(weight[btype], vec(mi.kg), s1, vec(mj.kg), s2);
   const phys::Vec3<double> B = {0.0, 0.0, 0.0};
   const auto out = phys::lsm_spring_force(K, B, delx, dely, delz, r, r0[btype], 0.0, 0.0, 0.0);
   if (rsq > 0.0) fforce = (out.f.x * delx + out.f.y * dely + out.f.z * delz) / rsq;
@@ -415,5 +511,6 @@ double BondSPHLSMSpring::memory_usage()
 {
   double bytes = Bond::memory_usage();
   bytes += 3.0 * nmax * sizeof(double);
+  bytes += 8.0 * maxcell * sizeof(int);
   return bytes;
 }

@@ -13,6 +13,9 @@ BondStyle(sphlsm/spring,BondSPHLSMSpring);
 #define LMP_BOND_SPHLSM_SPRING_H
 
 #include "bond.h"
+#include "sphlsm_params.h"
+
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -27,8 +30,6 @@ class BondSPHLSMSpring : public Bond {
   double equilibrium_distance(int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
-  void write_restart_settings(FILE *) override;
-  void read_restart_settings(FILE *) override;
   void write_data(FILE *) override;
   double single(int, double, int, int, double &) override;
   void *extract(const char *, int &) override;
@@ -40,42 +41,48 @@ class BondSPHLSMSpring : public Bond {
 
   // what fix sphlsm/solid sets and reads
 
-  void set_material(int itype, const double *kg, const double *bg);
+  void set_material(int itype, const SPHLSM_NS::LSMMaterial &);
   void request_dt(int flag) { dt_flag = flag; }
   double dt_squared_min() const { return dt2_min; }    // this rank, last compute()
   double rest_length(int btype) const { return r0[btype]; }
+  static constexpr const char *CELL_PROPERTY = "sphlsm_cell";    // i2_ array of corner tags
 
  protected:
   double *r0;            // rest length per bond type
-  double *weight;        // stiffness weight per bond type
-  int correction;        // 1: local correction of seed Eqs. 8-10; 0: none
-  int ntypes_mat;        // atom types the material tables hold
-  double **kglobal;      // (k_global)_d per atom type [ntypes+1][3]
-  double **bglobal;      // (b_global)_d per atom type [ntypes+1][3]
-  int *material_set;     // 1 if the atom type has a material
-  int damping;           // 1 if any material has damping: needs ghost velocities
-  int check_pending;     // 1: verify materials of all connections at the next compute()
+  double *weight;        // stiffness weight per bond type (paper model)
+  std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
+  int any_paper, any_cell, any_correction, damping;
+  int check_pending;     // 1: verify materials (and rebuild tables) at the next compute()
 
-  double **cosine_sum;   // sum_b |cos(theta_ab)_d| per atom [nmax][3]
+  double **cosine_sum;   // paper model: sum_b |cos(theta_ab)_d| per atom [nmax][3]
   int nmax;
   int dt_flag;           // 1: compute the time-step limit of Eq. 25
   double dt2_min;
 
+  // cell model: the cells owned by local atoms, corners as local/ghost indices
+  int ncell, maxcell, cell_dim, cell_nc;
+  int **cell_corner;     // [maxcell][8]
+  bigint cell_stamp;     // neighbor->ncalls of the last cell list
+  void build_cells();
+
   void allocate();
-  void grow_material_tables();
   virtual void grow_cosine_sum(int);
-  void report_bad_material(int);
+  void compute_paper();
+  void compute_cells();
+  void report_bad_material(int, int);
 
   // type_of(n, m): atom type of end m (0, 1) of bond n of the bond list
   template <class TypeOf> void check_materials(int nbondlist, TypeOf type_of)
   {
-    int bad = 0;
-    for (int n = 0; n < nbondlist && !bad; n++)
-      for (int m = 0; m < 2; m++) {
-        const int t = type_of(n, m);
-        if (t > ntypes_mat || !material_set[t]) bad = t;
-      }
-    report_bad_material(bad);
+    const int ntypes = (int) material.size() - 1;
+    int missing = 0, mixed = 0;
+    for (int n = 0; n < nbondlist && !missing && !mixed; n++) {
+      const int t1 = type_of(n, 0), t2 = type_of(n, 1);
+      if (t1 > ntypes || material[t1].model == SPHLSM_NS::LSM_NONE) missing = t1;
+      else if (t2 > ntypes || material[t2].model == SPHLSM_NS::LSM_NONE) missing = t2;
+      else if (material[t1].model != material[t2].model) mixed = t1;
+    }
+    report_bad_material(missing, mixed);
   }
 };
 

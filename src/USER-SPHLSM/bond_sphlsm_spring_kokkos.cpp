@@ -5,7 +5,7 @@
 
 /* ----------------------------------------------------------------------
    Kokkos form of bond style sphlsm/spring: same formulas (sphlsm_physics.h),
-   gathered per atom instead of scattered per bond.
+   gathered per atom instead of scattered per bond or cell.
 ------------------------------------------------------------------------- */
 
 #include "bond_sphlsm_spring_kokkos.h"
@@ -21,6 +21,8 @@
 
 #include "sphlsm_physics.h"
 
+#include <vector>
+
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
 
@@ -30,7 +32,7 @@ static constexpr double BIG = 1.0e300;
 
 template <class DeviceType>
 BondSPHLSMSpringKokkos<DeviceType>::BondSPHLSMSpringKokkos(LAMMPS *lmp) :
-    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0)
+    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -50,6 +52,15 @@ template <class DeviceType> BondSPHLSMSpringKokkos<DeviceType>::~BondSPHLSMSprin
   memoryKK->destroy_kokkos(k_vatom, vatom);
 }
 
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::init_style()
+{
+  BondSPHLSMSpring::init_style();
+  csr_stamp = -1;    // the neighbor build count restarts at each run's init
+  cell_upload_stamp = -1;
+}
+
 /* ----------------------------------------------------------------------
    per-type tables to the device (after bond_coeff, restart or new materials)
 ------------------------------------------------------------------------- */
@@ -63,26 +74,17 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_tabl
     k_r0.view_host()(t) = r0[t];
     k_weight.view_host()(t) = weight[t];
   }
-  const int nt = ntypes_mat + 1;
-  k_kglobal = Kokkos::DualView<double *[3], DeviceType>("sphlsm/spring:kglobal", nt);
-  k_bglobal = Kokkos::DualView<double *[3], DeviceType>("sphlsm/spring:bglobal", nt);
-  for (int t = 1; t < nt; t++)
-    for (int d = 0; d < 3; d++) {
-      k_kglobal.view_host()(t, d) = kglobal[t][d];
-      k_bglobal.view_host()(t, d) = bglobal[t][d];
-    }
+  k_material = Kokkos::DualView<LSMMaterial *, DeviceType>("sphlsm/spring:material", material.size());
+  for (std::size_t t = 0; t < material.size(); t++) k_material.view_host()(t) = material[t];
   k_r0.modify_host();
   k_weight.modify_host();
-  k_kglobal.modify_host();
-  k_bglobal.modify_host();
+  k_material.modify_host();
   k_r0.template sync<DeviceType>();
   k_weight.template sync<DeviceType>();
-  k_kglobal.template sync<DeviceType>();
-  k_bglobal.template sync<DeviceType>();
+  k_material.template sync<DeviceType>();
   d_r0 = k_r0.template view<DeviceType>();
   d_weight = k_weight.template view<DeviceType>();
-  d_kglobal = k_kglobal.template view<DeviceType>();
-  d_bglobal = k_bglobal.template view<DeviceType>();
+  d_material = k_material.template view<DeviceType>();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -95,8 +97,125 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::grow_cosine
   d_cosine_sum = k_cosine_sum.template view<DeviceType>();
 }
 
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
+{
+  ev_init(eflag_in, vflag_in, 0);
+
+  if (eflag_atom) {
+    if ((int) k_eatom.extent(0) < maxeatom) {
+      memoryKK->destroy_kokkos(k_eatom, eatom);
+      memoryKK->create_kokkos(k_eatom, eatom, maxeatom, "sphlsm/spring:eatom");
+      d_eatom = k_eatom.template view<DeviceType>();
+    } else
+      Kokkos::deep_copy(d_eatom, 0.0);
+  }
+  if (vflag_atom) {
+    if ((int) k_vatom.extent(0) < maxvatom) {
+      memoryKK->destroy_kokkos(k_vatom, vatom);
+      memoryKK->create_kokkos(k_vatom, vatom, maxvatom, "sphlsm/spring:vatom");
+      d_vatom = k_vatom.template view<DeviceType>();
+    } else
+      Kokkos::deep_copy(d_vatom, 0.0);
+  }
+
+  atomKK->sync(execution_space, datamask_read);
+  x = atomKK->k_x.view<DeviceType>();
+  v = atomKK->k_v.view<DeviceType>();
+  f = atomKK->k_f.view<DeviceType>();
+  type = atomKK->k_type.view<DeviceType>();
+  rmass = atomKK->k_rmass.view<DeviceType>();
+  mass = atomKK->k_mass.view<DeviceType>();
+  neighborKK->k_bondlist.template sync<DeviceType>();
+  bondlist = neighborKK->k_bondlist.template view<DeviceType>();
+  nlocal = atom->nlocal;
+  newton_bond = force->newton_bond;
+  rmass_flag = atom->rmass_flag;
+  damping_on = damping;
+  correction_on = any_correction;
+  dt_on = dt_flag;
+  eflag_global_on = eflag_global;
+  eflag_atom_on = eflag_atom;
+  vflag_global_on = vflag_global;
+  vflag_atom_on = vflag_atom;
+
+  if (check_pending) {
+    neighborKK->k_bondlist.sync_host();
+    atomKK->k_type.sync_host();
+    auto h_bondlist = neighborKK->k_bondlist.view_host();
+    auto h_type = atomKK->k_type.view_host();
+    check_materials(neighborKK->nbondlist, [&](int n, int m) { return h_type(h_bondlist(n, m)); });
+    upload_tables();
+  }
+
+  dt2_min = BIG;
+  EV_FLOAT ev;
+  copymode = 1;
+  if (any_paper) compute_paper_kk(ev);
+  if (any_cell) compute_cells_kk(ev);
+  copymode = 0;
+
+  if (eflag_global) energy += ev.evdwl;
+  if (vflag_global)
+    for (int k = 0; k < 6; k++) virial[k] += ev.v[k];
+  if (eflag_atom) {
+    k_eatom.template modify<DeviceType>();
+    k_eatom.sync_host();
+  }
+  if (vflag_atom) {
+    k_vatom.template modify<DeviceType>();
+    k_vatom.sync_host();
+  }
+}
+
+/* ======================================================================
+   paper model
+====================================================================== */
+
+template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_paper_kk(EV_FLOAT &ev)
+{
+  // rows follow the bond list: rebuilt after every neighbor build
+  if (csr_stamp != neighbor->ncalls || csr_nbond != neighborKK->nbondlist ||
+      ncsr != (newton_bond ? atom->nlocal + atom->nghost : atom->nlocal))
+    build_rows();
+
+  // pass 1: direction-cosine sums of Eqs. 8-10, exchanged through the host
+
+  if (any_correction) {
+    if (atom->nmax > nmax) grow_cosine_sum(atom->nmax);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringCosines>(0, ncsr), *this);
+    k_cosine_sum.template modify<DeviceType>();
+    k_cosine_sum.sync_host();
+    if (newton_bond) comm->reverse_comm(this);
+    comm->forward_comm(this);
+    k_cosine_sum.modify_host();
+    k_cosine_sum.template sync<DeviceType>();
+  }
+
+  // pass 2: forces, gathered per atom
+
+  if (dt_flag && (int) d_dt2.extent(0) < ncsr) d_dt2 = Kokkos::View<double *, DeviceType>("sphlsm/spring:dt2", ncsr);
+  EV_FLOAT evp;
+  if (evflag)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<1>>(0, ncsr), *this, evp);
+  else
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<0>>(0, ncsr), *this, evp);
+  ev += evp;
+
+  if (dt_flag) {
+    auto dt2v = d_dt2;
+    double dt2 = BIG;
+    Kokkos::parallel_reduce(
+        Kokkos::RangePolicy<DeviceType>(0, ncsr),
+        KOKKOS_LAMBDA(const int i, double &m) { m = dt2v(i) < m ? dt2v(i) : m; }, Kokkos::Min<double>(dt2));
+    dt2_min = MIN(dt2_min, dt2);
+  }
+}
+
 /* ----------------------------------------------------------------------
-   per-atom rows of the bond list, sorted by partner for a fixed sum order
+   per-atom rows of the paper-model bonds, sorted by partner for a fixed
+   summation order
 ------------------------------------------------------------------------- */
 
 template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::build_rows()
@@ -134,19 +253,12 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::build_rows(
   csr_nbond = nbondlist;
 }
 
-/* ---------------------------------------------------------------------- */
-
-template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::init_style()
-{
-  BondSPHLSMSpring::init_style();
-  csr_stamp = -1;
-}
-
 template <class DeviceType>
 KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMSpringCount,
                                                                          const int &n) const
 {
   const int i1 = bondlist(n, 0), i2 = bondlist(n, 1);
+  if (d_material(type(i1)).model != LSM_PAPER) return;
   if (i1 < ncsr) Kokkos::atomic_inc(&d_count(i1));
   if (i2 < ncsr) Kokkos::atomic_inc(&d_count(i2));
 }
@@ -156,6 +268,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
                                                                          const int &n) const
 {
   const int i1 = bondlist(n, 0), i2 = bondlist(n, 1), bt = bondlist(n, 2);
+  if (d_material(type(i1)).model != LSM_PAPER) return;
   if (i1 < ncsr) {
     const int p = d_row(i1) + Kokkos::atomic_fetch_add(&d_count(i1), 1);
     d_partner(p) = i2;
@@ -216,20 +329,21 @@ template <int EVFLAG>
 KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMSpringForce<EVFLAG>,
                                                                          const int &i, EV_FLOAT &ev) const
 {
-  const int ti = type(i);
+  const LSMMaterial &mi = d_material(type(i));
   const phys::Vec3<double> one = {1.0, 1.0, 1.0};
-  const phys::Vec3<double> si = correction_on ? phys::Vec3<double>{d_cosine_sum(i, 0), d_cosine_sum(i, 1), d_cosine_sum(i, 2)} : one;
-  const phys::Vec3<double> kgi = {d_kglobal(ti, 0), d_kglobal(ti, 1), d_kglobal(ti, 2)};
-  const phys::Vec3<double> bgi = {d_bglobal(ti, 0), d_bglobal(ti, 1), d_bglobal(ti, 2)};
-  const double mi = rmass_flag ? double(rmass(i)) : double(mass(ti));
+  const phys::Vec3<double> si = mi.correction ? phys::Vec3<double>{d_cosine_sum(i, 0), d_cosine_sum(i, 1), d_cosine_sum(i, 2)} : one;
+  const phys::Vec3<double> kgi = {mi.kg[0], mi.kg[1], mi.kg[2]};
+  const phys::Vec3<double> bgi = {mi.bg[0], mi.bg[1], mi.bg[2]};
+  const double massi = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
   double fx = 0.0, fy = 0.0, fz = 0.0, dt2 = BIG;
   for (int p = d_row(i); p < d_row(i + 1); p++) {
-    const int j = d_partner(p), bt = d_btype(p), tj = type(j);
+    const int j = d_partner(p), bt = d_btype(p);
+    const LSMMaterial &mj = d_material(type(j));
     const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
     const double r = sqrt(delx * delx + dely * dely + delz * delz);
-    const phys::Vec3<double> sj = correction_on ? phys::Vec3<double>{d_cosine_sum(j, 0), d_cosine_sum(j, 1), d_cosine_sum(j, 2)} : one;
-    const phys::Vec3<double> kgj = {d_kglobal(tj, 0), d_kglobal(tj, 1), d_kglobal(tj, 2)};
-    const phys::Vec3<double> bgj = {d_bglobal(tj, 0), d_bglobal(tj, 1), d_bglobal(tj, 2)};
+    const phys::Vec3<double> sj = mj.correction ? phys::Vec3<double>{d_cosine_sum(j, 0), d_cosine_sum(j, 1), d_cosine_sum(j, 2)} : one;
+    const phys::Vec3<double> kgj = {mj.kg[0], mj.kg[1], mj.kg[2]};
+    const phys::Vec3<double> bgj = {mj.bg[0], mj.bg[1], mj.bg[2]};
     const auto K = phys::lsm_connection_constants(d_weight(bt), kgi, si, kgj, sj);
     const auto B = phys::lsm_connection_constants(d_weight(bt), bgi, si, bgj, sj);
     double dvx = 0.0, dvy = 0.0, dvz = 0.0;
@@ -243,8 +357,8 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
     fy += out.f.y;
     fz += out.f.z;
     if (dt_on) {
-      const double mj = rmass_flag ? double(rmass(j)) : double(mass(tj));
-      const double t2 = phys::lsm_dt_squared(mi, mj, K);
+      const double massj = rmass_flag ? double(rmass(j)) : double(mass(type(j)));
+      const double t2 = phys::lsm_dt_squared(massi, massj, K);
       dt2 = t2 < dt2 ? t2 : dt2;
     }
     if (EVFLAG) {
@@ -265,110 +379,154 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   if (dt_on) d_dt2(i) = dt2;
 }
 
+/* ======================================================================
+   cell model
+====================================================================== */
+
+/* ----------------------------------------------------------------------
+   the host's cell list (BondSPHLSMSpring::build_cells) to the device, with
+   the per-atom rows into the per-corner force buffer
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cells()
+{
+  atomKK->sync(Host, X_MASK | TYPE_MASK | IARRAY_MASK);
+  build_cells();
+  ncell_atoms = atom->nlocal + atom->nghost;
+  k_cell = Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType>("sphlsm/spring:cell", ncell);
+  std::vector<int> count(ncell_atoms + 1, 0);
+  for (int n = 0; n < ncell; n++)
+    for (int c = 0; c < 8; c++) {
+      k_cell.view_host()(n, c) = c < cell_nc ? cell_corner[n][c] : -1;
+      if (c < cell_nc) count[cell_corner[n][c]]++;
+    }
+  k_crow = Kokkos::DualView<int *, DeviceType>("sphlsm/spring:crow", ncell_atoms + 1);
+  int sum = 0;
+  for (int i = 0; i <= ncell_atoms; i++) {
+    k_crow.view_host()(i) = sum;
+    if (i < ncell_atoms) sum += count[i];
+  }
+  k_centry = Kokkos::DualView<int *, DeviceType>("sphlsm/spring:centry", sum > 0 ? sum : 1);
+  std::fill(count.begin(), count.end(), 0);
+  for (int n = 0; n < ncell; n++)    // by cell, then corner: a fixed summation order
+    for (int c = 0; c < cell_nc; c++) {
+      const int i = cell_corner[n][c];
+      k_centry.view_host()(k_crow.view_host()(i) + count[i]++) = 8 * n + c;
+    }
+  for (auto *dv : {&k_crow, &k_centry}) {
+    dv->modify_host();
+    dv->template sync<DeviceType>();
+  }
+  k_cell.modify_host();
+  k_cell.template sync<DeviceType>();
+  d_cell = k_cell.template view<DeviceType>();
+  d_crow = k_crow.template view<DeviceType>();
+  d_centry = k_centry.template view<DeviceType>();
+  if ((int) d_celle.extent(0) < ncell) {
+    d_cellf = Kokkos::View<double *[3], DeviceType>("sphlsm/spring:cellf", 8 * ncell);
+    d_celle = Kokkos::View<double *, DeviceType>("sphlsm/spring:celle", ncell);
+    d_cellv = Kokkos::View<double *[6], DeviceType>("sphlsm/spring:cellv", ncell);
+    d_celldt2 = Kokkos::View<double *, DeviceType>("sphlsm/spring:celldt2", ncell);
+  }
+  cell_upload_stamp = neighbor->ncalls;
+}
+
 /* ---------------------------------------------------------------------- */
 
-template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
+template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cells_kk(EV_FLOAT &ev)
 {
-  ev_init(eflag_in, vflag_in, 0);
+  if (cell_upload_stamp != neighbor->ncalls || cell_stamp != neighbor->ncalls) upload_cells();
+  nc = cell_nc;
 
-  if (eflag_atom) {
-    if ((int) k_eatom.extent(0) < maxeatom) {
-      memoryKK->destroy_kokkos(k_eatom, eatom);
-      memoryKK->create_kokkos(k_eatom, eatom, maxeatom, "sphlsm/spring:eatom");
-      d_eatom = k_eatom.template view<DeviceType>();
-    } else
-      Kokkos::deep_copy(d_eatom, 0.0);
-  }
-  if (vflag_atom) {
-    if ((int) k_vatom.extent(0) < maxvatom) {
-      memoryKK->destroy_kokkos(k_vatom, vatom);
-      memoryKK->create_kokkos(k_vatom, vatom, maxvatom, "sphlsm/spring:vatom");
-      d_vatom = k_vatom.template view<DeviceType>();
-    } else
-      Kokkos::deep_copy(d_vatom, 0.0);
-  }
-
-  atomKK->sync(execution_space, datamask_read);
-  x = atomKK->k_x.view<DeviceType>();
-  v = atomKK->k_v.view<DeviceType>();
-  f = atomKK->k_f.view<DeviceType>();
-  type = atomKK->k_type.view<DeviceType>();
-  rmass = atomKK->k_rmass.view<DeviceType>();
-  mass = atomKK->k_mass.view<DeviceType>();
-  neighborKK->k_bondlist.template sync<DeviceType>();
-  bondlist = neighborKK->k_bondlist.template view<DeviceType>();
-  nlocal = atom->nlocal;
-  newton_bond = force->newton_bond;
-  rmass_flag = atom->rmass_flag;
-  correction_on = correction;
-  damping_on = damping;
-  dt_on = dt_flag;
-  eflag_global_on = eflag_global;
-  eflag_atom_on = eflag_atom;
-  vflag_global_on = vflag_global;
-  vflag_atom_on = vflag_atom;
-
-  if (check_pending) {
-    neighborKK->k_bondlist.sync_host();
-    atomKK->k_type.sync_host();
-    auto h_bondlist = neighborKK->k_bondlist.view_host();
-    auto h_type = atomKK->k_type.view_host();
-    check_materials(neighborKK->nbondlist, [&](int n, int m) { return h_type(h_bondlist(n, m)); });
-    upload_tables();
-  }
-
-  copymode = 1;
-
-  // rows follow the bond list: rebuilt after every neighbor build (the count
-  // restarts at each run's init, where init_style() resets the stamp)
-  if (csr_stamp != neighbor->ncalls || csr_nbond != neighborKK->nbondlist ||
-      ncsr != (newton_bond ? atom->nlocal + atom->nghost : atom->nlocal))
-    build_rows();
-
-  // pass 1: direction-cosine sums of Eqs. 8-10, exchanged through the host
-
-  if (correction) {
-    if (atom->nmax > nmax) grow_cosine_sum(atom->nmax);
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringCosines>(0, ncsr), *this);
-    k_cosine_sum.template modify<DeviceType>();
-    k_cosine_sum.sync_host();
-    if (newton_bond) comm->reverse_comm(this);
-    comm->forward_comm(this);
-    k_cosine_sum.modify_host();
-    k_cosine_sum.template sync<DeviceType>();
-  }
-
-  // pass 2: forces, gathered per atom
-
-  if (dt_flag && (int) d_dt2.extent(0) < ncsr) d_dt2 = Kokkos::View<double *, DeviceType>("sphlsm/spring:dt2", ncsr);
-  EV_FLOAT ev;
-  if (evflag)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<1>>(0, ncsr), *this, ev);
+  EV_FLOAT evc;
+  if (cell_dim == 3)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<3>>(0, ncell), *this, evc);
   else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<0>>(0, ncsr), *this, ev);
-
-  if (eflag_global) energy += ev.evdwl;
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<2>>(0, ncell), *this, evc);
+  if (eflag_global) ev.evdwl += evc.evdwl;
   if (vflag_global)
-    for (int k = 0; k < 6; k++) virial[k] += ev.v[k];
-  if (eflag_atom) {
-    k_eatom.template modify<DeviceType>();
-    k_eatom.sync_host();
-  }
-  if (vflag_atom) {
-    k_vatom.template modify<DeviceType>();
-    k_vatom.sync_host();
-  }
+    for (int k = 0; k < 6; k++) ev.v[k] += evc.v[k];
 
-  if (dt_flag) {
-    auto dt2v = d_dt2;
+  if (evflag)
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1>>(0, ncell_atoms), *this);
+  else
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0>>(0, ncell_atoms), *this);
+
+  if (dt_flag && ncell > 0) {
+    auto dt2v = d_celldt2;
     double dt2 = BIG;
     Kokkos::parallel_reduce(
-        Kokkos::RangePolicy<DeviceType>(0, ncsr),
-        KOKKOS_LAMBDA(const int i, double &m) { m = dt2v(i) < m ? dt2v(i) : m; }, Kokkos::Min<double>(dt2));
-    dt2_min = dt2;
+        Kokkos::RangePolicy<DeviceType>(0, ncell),
+        KOKKOS_LAMBDA(const int n, double &m) { m = dt2v(n) < m ? dt2v(n) : m; }, Kokkos::Min<double>(dt2));
+    dt2_min = MIN(dt2_min, dt2);
   }
+}
 
-  copymode = 0;
+/* ----------------------------------------------------------------------
+   one cell: corner forces to the buffer, energy and virial reduced
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int DIM>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM>,
+                                                                         const int &n, EV_FLOAT &ev) const
+{
+  constexpr int NC = 1 << DIM;
+  phys::Vec3<double> xc[NC], vc[NC], fc[NC];
+  phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
+  double ba = 0.0, bd = 0.0, mmin = BIG;
+  for (int c = 0; c < NC; c++) {
+    const int i = d_cell(n, c);
+    xc[c] = {x(i, 0), x(i, 1), x(i, 2)};
+    vc[c] = damping_on ? phys::Vec3<double>{v(i, 0), v(i, 1), v(i, 2)} : phys::Vec3<double>{0.0, 0.0, 0.0};
+    const LSMMaterial &m = d_material(type(i));
+    cc.k_axial += m.cell_k[0] / NC;    // a cell takes the mean of its corners' materials
+    cc.k_diag += m.cell_k[1] / NC;
+    cc.k_vol += m.cell_k[2] / NC;
+    ba += m.cell_b[0] / NC;
+    bd += m.cell_b[1] / NC;
+    const double mi = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
+    mmin = mi < mmin ? mi : mmin;
+  }
+  const double L = d_material(type(d_cell(n, 0))).L;
+  const auto out = phys::lsm_cell_forces<double, DIM>(xc, vc, cc, ba, bd, L, fc);
+  for (int c = 0; c < NC; c++) {
+    d_cellf(8 * n + c, 0) = fc[c].x;
+    d_cellf(8 * n + c, 1) = fc[c].y;
+    d_cellf(8 * n + c, 2) = fc[c].z;
+  }
+  d_celle(n) = out.energy;
+  for (int k = 0; k < 6; k++) d_cellv(n, k) = out.virial[k];
+  ev.evdwl += out.energy;
+  for (int k = 0; k < 6; k++) ev.v[k] += out.virial[k];
+  if (dt_on) d_celldt2(n) = 0.5 * mmin / phys::lsm_cell_stiffness_bound(cc, L, DIM);
+}
+
+/* ----------------------------------------------------------------------
+   the corner forces of all cells of atom i, summed in a fixed order
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int EVFLAG>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellGather<EVFLAG>,
+                                                                         const int &i) const
+{
+  double fx = 0.0, fy = 0.0, fz = 0.0;
+  for (int p = d_crow(i); p < d_crow(i + 1); p++) {
+    const int e = d_centry(p);
+    fx += d_cellf(e, 0);
+    fy += d_cellf(e, 1);
+    fz += d_cellf(e, 2);
+    if (EVFLAG) {
+      const int n = e / 8;
+      if (eflag_atom_on) d_eatom(i) += d_celle(n) / nc;
+      if (vflag_atom_on)
+        for (int k = 0; k < 6; k++) d_vatom(i, k) += d_cellv(n, k) / nc;
+    }
+  }
+  f(i, 0) += fx;
+  f(i, 1) += fy;
+  f(i, 2) += fz;
 }
 
 namespace LAMMPS_NS {

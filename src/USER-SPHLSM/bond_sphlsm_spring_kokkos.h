@@ -24,13 +24,17 @@ struct TagSPHLSMSpringFill {};
 struct TagSPHLSMSpringSort {};
 struct TagSPHLSMSpringCosines {};
 template <int EVFLAG> struct TagSPHLSMSpringForce {};
+template <int DIM> struct TagSPHLSMCellForce {};
+template <int EVFLAG> struct TagSPHLSMCellGather {};
 
 /* ----------------------------------------------------------------------
-   The bond list is turned into per-atom rows (CSR) once per reneighboring;
-   each step every atom then gathers over its own connections, so forces
-   are written without atomics (each connection is evaluated from both
-   ends).  Rows hold owned atoms (newton_bond off) or owned + ghost atoms
-   (newton_bond on, ghost forces go back through the reverse comm).
+   Paper model: the bond list is turned into per-atom rows (CSR) once per
+   reneighboring; each step every atom gathers over its own connections,
+   so forces are written without atomics (each connection is evaluated
+   from both ends).  Rows hold owned atoms (newton_bond off) or owned +
+   ghost atoms (newton_bond on; ghost forces go back through reverse comm).
+   Cell model: one pass over the cells writes each corner's force to a
+   buffer, a second pass gathers them per atom, again without atomics.
 ------------------------------------------------------------------------- */
 
 template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpring {
@@ -50,6 +54,10 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCosines, const int &) const;
   template <int EVFLAG>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG>, const int &, EV_FLOAT &) const;
+  template <int DIM>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM>, const int &, EV_FLOAT &) const;
+  template <int EVFLAG>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG>, const int &) const;
 
  protected:
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
@@ -65,7 +73,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename AT::t_kkfloat_1d_randomread mass;
   typename AT::t_int_2d_lr bondlist;
 
-  // per-atom rows of the bond list
+  // paper model: per-atom rows of the bond list
   Kokkos::View<int *, DeviceType> d_count, d_row;
   Kokkos::View<int *, DeviceType> d_partner, d_btype;
   bigint csr_stamp;    // neighbor->ncalls of the list the rows were built from
@@ -80,17 +88,32 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename tdual_scalar::t_dev d_eatom;
   typename tdual_virial::t_dev d_vatom;
 
-  Kokkos::DualView<double *, DeviceType> k_r0, k_weight;
-  Kokkos::DualView<double *[3], DeviceType> k_kglobal, k_bglobal;
-  typename Kokkos::DualView<double *, DeviceType>::t_dev d_r0, d_weight;
-  typename Kokkos::DualView<double *[3], DeviceType>::t_dev d_kglobal, d_bglobal;
+  // cell model: corners per cell, per-corner forces, and per-atom rows into them
+  Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType> k_cell;
+  typename Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType>::t_dev d_cell;
+  Kokkos::DualView<int *, DeviceType> k_crow, k_centry;
+  typename Kokkos::DualView<int *, DeviceType>::t_dev d_crow, d_centry;
+  Kokkos::View<double *[3], DeviceType> d_cellf;     // [ncell*8]
+  Kokkos::View<double *, DeviceType> d_celle;        // [ncell]
+  Kokkos::View<double *[6], DeviceType> d_cellv;     // [ncell]
+  Kokkos::View<double *, DeviceType> d_celldt2;      // [ncell]
+  bigint cell_upload_stamp;
+  int ncell_atoms;
 
-  int nlocal, newton_bond, rmass_flag, correction_on, damping_on, dt_on;
+  Kokkos::DualView<double *, DeviceType> k_r0, k_weight;
+  typename Kokkos::DualView<double *, DeviceType>::t_dev d_r0, d_weight;
+  Kokkos::DualView<SPHLSM_NS::LSMMaterial *, DeviceType> k_material;
+  typename Kokkos::DualView<SPHLSM_NS::LSMMaterial *, DeviceType>::t_dev d_material;
+
+  int nlocal, newton_bond, rmass_flag, damping_on, dt_on, correction_on, nc;
   int eflag_global_on, eflag_atom_on, vflag_global_on, vflag_atom_on;
 
   void grow_cosine_sum(int) override;
   void build_rows();
   void upload_tables();
+  void upload_cells();
+  void compute_paper_kk(EV_FLOAT &);
+  void compute_cells_kk(EV_FLOAT &);
 };
 
 }    // namespace LAMMPS_NS

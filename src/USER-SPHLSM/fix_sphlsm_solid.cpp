@@ -15,6 +15,7 @@
 #include "bond_sphlsm_spring.h"
 #include "citeme.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "group.h"
@@ -29,7 +30,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <unordered_set>
+#include <unordered_map>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -37,7 +38,8 @@ using namespace SPHLSM_NS;
 
 static constexpr double BIG = 1.0e300;
 static constexpr double LATTICE_TOL = 0.01;    // allowed offset from the lattice, in units of L
-static constexpr int NCONST = 8;               // k_init, kg[3], b_init, bg[3] per type
+// per-type columns of the global array
+enum { C_KINIT, C_KGX, C_KGY, C_KGZ, C_BINIT, C_BGX, C_BGY, C_BGZ, C_KAXIAL, C_KDIAG, C_KVOL, C_BAXIAL, C_BDIAG, NCONST };
 static constexpr int KEYBITS = 21;             // lattice index bits per direction
 
 static const char cite_sphlsm[] =
@@ -54,7 +56,7 @@ static const char cite_sphlsm[] =
 /* ---------------------------------------------------------------------- */
 
 FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), lambda(1.0), ct(0.06), timestep_flag(0), lumped_mass(0), computed(0),
+    Fix(lmp, narg, arg), model(LSM_CELL), correction(1), lambda(1.0), ct(0.06), timestep_flag(0), lumped_mass(0), computed(0),
     spring(nullptr)
 {
   if (lmp->citeme) lmp->citeme->add(cite_sphlsm);
@@ -115,6 +117,16 @@ FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
                    have_E ? "" : " E", have_nu ? "" : " nu", have_rho ? "" : " rho");
       for (int t = lo; t <= hi; t++) material[t] = m;
       nmat++;
+    } else if (strcmp(arg[iarg], "model") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid model", error);
+      if (strcmp(arg[iarg + 1], "cell") == 0) model = LSM_CELL;
+      else if (strcmp(arg[iarg + 1], "paper") == 0) model = LSM_PAPER;
+      else error->all(FLERR, iarg + 1, "Fix sphlsm/solid model must be 'cell' or 'paper', got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "correction") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid correction", error);
+      correction = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "lambda") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/solid lambda", error);
       lambda = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -139,6 +151,36 @@ FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, iarg, "Unknown fix sphlsm/solid keyword {}", arg[iarg]);
   }
   if (nmat == 0) error->all(FLERR, "Fix sphlsm/solid needs at least one 'material TYPES E e nu n rho r'");
+  if (model == LSM_PAPER && domain->dimension == 2)
+    error->all(FLERR, "Fix sphlsm/solid model paper is 3-D only (the seed's constants, Eqs. 12-16, are): use model cell in 2-D");
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHLSMSolid::~FixSPHLSMSolid()
+{
+  if (!id_cellfix.empty() && modify->get_fix_by_id(id_cellfix)) modify->delete_fix(id_cellfix);
+}
+
+/* ----------------------------------------------------------------------
+   the cell model keeps, on each cell's lowest corner, the tags of its
+   other corners: an i2_ array of fix property/atom, which travels with the
+   atoms and goes to restart and data files.  Made here unless the input
+   declared it (it must, to read it back from a data file).
+------------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::post_constructor()
+{
+  if (model != LSM_CELL) return;
+  int flag, cols;
+  const int ncols = (1 << domain->dimension) - 1;
+  if (atom->find_custom(BondSPHLSMSpring::CELL_PROPERTY, flag, cols) >= 0) {
+    if (flag != 0 || cols != ncols)
+      error->all(FLERR, "Fix sphlsm/solid: i2_{} must be an integer array with {} columns", BondSPHLSMSpring::CELL_PROPERTY, ncols);
+    return;
+  }
+  id_cellfix = std::string("SPHLSM_CELL_") + id;
+  modify->add_fix(fmt::format("{} all property/atom i2_{} {} ghost no", id_cellfix, BondSPHLSMSpring::CELL_PROPERTY, ncols));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -164,19 +206,37 @@ void FixSPHLSMSolid::init()
 
   if (!computed) lattice_setup();
 
-  for (int t = 1; t <= atom->ntypes; t++)
-    if (material[t].set) spring->set_material(t, &constants[t * NCONST + 1], &constants[t * NCONST + 5]);
+  for (int t = 1; t <= atom->ntypes; t++) {
+    if (!material[t].set) continue;
+    const double *c = &constants[t * NCONST];
+    LSMMaterial m{};
+    m.model = model;
+    m.correction = correction;
+    for (int d = 0; d < 3; d++) {
+      m.kg[d] = c[C_KGX + d];
+      m.bg[d] = c[C_BGX + d];
+    }
+    m.cell_k[0] = c[C_KAXIAL];
+    m.cell_k[1] = c[C_KDIAG];
+    m.cell_k[2] = c[C_KVOL];
+    m.cell_b[0] = c[C_BAXIAL];
+    m.cell_b[1] = c[C_BDIAG];
+    m.L = stats[SPACING];
+    spring->set_material(t, m);
+  }
   spring->request_dt(1);
 }
 
 /* ----------------------------------------------------------------------
-   lattice statistics and constants of Eqs. 11-16, once per body
+   lattice statistics, cells and constants, once per body (seed III-C)
 ------------------------------------------------------------------------- */
 
 void FixSPHLSMSolid::lattice_setup()
 {
   sync_lattice_to_host();
 
+  const int dim = domain->dimension;
+  const int ncorner = 1 << dim;
   const int nlocal = atom->nlocal;
   const int *amask = atom->mask;
   const int *type = atom->type;
@@ -221,74 +281,116 @@ void FixSPHLSMSolid::lattice_setup()
   if (total[3] > 0.0)
     error->all(FLERR, "Fix sphlsm/solid: {} connections have a rest length that is neither L = {} nor sqrt(2) L: the Cubic-II lattice needs exactly these two", total[3], L);
 
-  // integer lattice coordinates of the body, gathered on every rank
+  // cells stored already (data file or restart of the cell model): use them
 
-  double lo[3] = {BIG, BIG, BIG}, glo[3];
-  for (int i = 0; i < nlocal; i++)
-    if (amask[i] & groupbit)
-      for (int d = 0; d < 3; d++) lo[d] = MIN(lo[d], x[i][d]);
-  MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, world);
-
-  const int64_t keymax = (int64_t(1) << KEYBITS) - 1;
-  auto key_of = [](int64_t a, int64_t b, int64_t c) { return (a << (2 * KEYBITS)) | (b << KEYBITS) | c; };
-  std::vector<int64_t> mykeys;
-  std::vector<int> myindex;    // local atom of each key
-  int offlattice = 0;
-  int64_t nvme[3] = {0, 0, 0};
-  for (int i = 0; i < nlocal; i++) {
-    if (!(amask[i] & groupbit)) continue;
-    int64_t ijk[3];
-    for (int d = 0; d < 3; d++) {
-      const double s = (x[i][d] - glo[d]) / L;
-      ijk[d] = std::llround(s);
-      if (fabs(s - ijk[d]) > LATTICE_TOL || ijk[d] > keymax) offlattice = 1;
-      nvme[d] = MAX(nvme[d], ijk[d]);
-    }
-    mykeys.push_back(key_of(ijk[0], ijk[1], ijk[2]));
-    myindex.push_back(i);
+  int **cells = nullptr;
+  if (model == LSM_CELL) {
+    int flag, cols;
+    const int icol = atom->find_custom(BondSPHLSMSpring::CELL_PROPERTY, flag, cols);
+    if (icol < 0) error->all(FLERR, "Fix sphlsm/solid model cell: per-atom array i2_{} missing", BondSPHLSMSpring::CELL_PROPERTY);
+    cells = atom->iarray[icol];
   }
-  int anyoff;
-  MPI_Allreduce(&offlattice, &anyoff, 1, MPI_INT, MPI_MAX, world);
-  if (anyoff)
-    error->all(FLERR, "Fix sphlsm/solid: the atoms of group {} are not on an axis-aligned cubic lattice of spacing {}: the constants come from the undeformed lattice, so start from it or from a restart file (it stores them)", group->names[igroup], L);
-  int64_t nv[3];
-  MPI_Allreduce(nvme, nv, 3, MPI_INT64_T, MPI_MAX, world);
-  if (nv[0] < 1 || nv[1] < 1 || nv[2] < 1)
-    error->all(FLERR, "Fix sphlsm/solid needs a 3-D body at least one cube thick in each direction, got {} x {} x {} cubes", nv[0], nv[1], nv[2]);
+  double nstored = 0.0;
+  if (cells)
+    for (int i = 0; i < nlocal; i++)
+      if ((amask[i] & groupbit) && cells[i][0] > 0) nstored += 1.0;
+  double ncell = 0.0;
+  MPI_Allreduce(&nstored, &ncell, 1, MPI_DOUBLE, MPI_SUM, world);
+  const bool have_cells = ncell > 0.0;
 
-  const int nme = mykeys.size();
-  std::vector<int> recvcounts(comm->nprocs), displs(comm->nprocs, 0);
-  MPI_Allgather(&nme, 1, MPI_INT, recvcounts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + recvcounts[p - 1];
-  std::vector<int64_t> allkeys(displs.back() + recvcounts.back());
-  MPI_Allgatherv(mykeys.data(), nme, MPI_INT64_T, allkeys.data(), recvcounts.data(), displs.data(), MPI_INT64_T, world);
-  const std::unordered_set<int64_t> lattice(allkeys.begin(), allkeys.end());
+  int64_t nv[3] = {0, 0, 0};
+  if (!have_cells) {
+    // integer lattice coordinates of the body, gathered on every rank
 
-  // a cube exists where all 8 corners exist; it is named by its lowest corner
+    double lo[3] = {BIG, BIG, BIG}, glo[3];
+    for (int i = 0; i < nlocal; i++)
+      if (amask[i] & groupbit)
+        for (int d = 0; d < 3; d++) lo[d] = MIN(lo[d], x[i][d]);
+    MPI_Allreduce(lo, glo, 3, MPI_DOUBLE, MPI_MIN, world);
 
-  auto cube_at = [&](int64_t key) {
-    const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, c = key & keymax;
-    if (a < 0 || b < 0 || c < 0) return false;
-    for (int n = 0; n < 8; n++)
-      if (!lattice.count(key_of(a + (n & 1), b + ((n >> 1) & 1), c + ((n >> 2) & 1)))) return false;
-    return true;
-  };
-  double ncube = 0.0;
-  for (const int64_t key : lattice)
-    if (cube_at(key)) ncube += 1.0;
+    const int64_t keymax = (int64_t(1) << KEYBITS) - 1;
+    auto key_of = [](int64_t a, int64_t b, int64_t c) { return (a << (2 * KEYBITS)) | (b << KEYBITS) | c; };
+    std::vector<int64_t> mine;    // key, tag pairs of local atoms
+    std::vector<int> myindex;
+    int offlattice = 0;
+    int64_t nvme[3] = {0, 0, 0};
+    for (int i = 0; i < nlocal; i++) {
+      if (!(amask[i] & groupbit)) continue;
+      int64_t ijk[3] = {0, 0, 0};
+      for (int d = 0; d < dim; d++) {
+        const double s = (x[i][d] - glo[d]) / L;
+        ijk[d] = std::llround(s);
+        if (fabs(s - ijk[d]) > LATTICE_TOL || ijk[d] > keymax) offlattice = 1;
+        nvme[d] = MAX(nvme[d], ijk[d]);
+      }
+      mine.push_back(key_of(ijk[0], ijk[1], ijk[2]));
+      mine.push_back(tag[i]);
+      myindex.push_back(i);
+    }
+    int anyoff;
+    MPI_Allreduce(&offlattice, &anyoff, 1, MPI_INT, MPI_MAX, world);
+    if (anyoff)
+      error->all(FLERR, "Fix sphlsm/solid: the atoms of group {} are not on an axis-aligned cubic lattice of spacing {}: the constants come from the undeformed lattice, so start from it or from a restart file (it stores them)", group->names[igroup], L);
+    MPI_Allreduce(nvme, nv, 3, MPI_INT64_T, MPI_MAX, world);
+    if (nv[0] < 1 || nv[1] < 1 || (dim == 3 && nv[2] < 1))
+      error->all(FLERR, "Fix sphlsm/solid needs a {}-D body at least one cell thick in each direction, got {} x {} x {} cells", dim, nv[0], nv[1], nv[2]);
+
+    const int nme = mine.size();
+    std::vector<int> recvcounts(comm->nprocs), displs(comm->nprocs, 0);
+    MPI_Allgather(&nme, 1, MPI_INT, recvcounts.data(), 1, MPI_INT, world);
+    for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + recvcounts[p - 1];
+    std::vector<int64_t> all(displs.back() + recvcounts.back());
+    MPI_Allgatherv(mine.data(), nme, MPI_INT64_T, all.data(), recvcounts.data(), displs.data(), MPI_INT64_T, world);
+    std::unordered_map<int64_t, tagint> lattice;
+    for (std::size_t n = 0; n < all.size(); n += 2) lattice[all[n]] = static_cast<tagint>(all[n + 1]);
+
+    // a cell exists where all its corners exist; it is named by its lowest corner
+
+    auto corner_key = [&](int64_t key, int c, int sign) {
+      const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, cc = key & keymax;
+      return key_of(a + sign * (c & 1), b + sign * ((c >> 1) & 1), cc + sign * ((c >> 2) & 1));
+    };
+    auto cell_at = [&](int64_t key) {
+      const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, cc = key & keymax;
+      if (a < 0 || b < 0 || cc < 0) return false;
+      for (int c = 0; c < ncorner; c++)
+        if (!lattice.count(corner_key(key, c, 1))) return false;
+      return true;
+    };
+    for (const auto &kv : lattice)
+      if (cell_at(kv.first)) ncell += 1.0;
+    if (ncell == 0.0) error->all(FLERR, "Fix sphlsm/solid: group {} forms no complete lattice cell", group->names[igroup]);
+
+    for (int n = 0; n < (int) myindex.size(); n++) {
+      const int64_t key = mine[2 * n];
+      const int i = myindex[n];
+      if (cells) {
+        const bool owner = cell_at(key);
+        for (int c = 1; c < ncorner; c++) cells[i][c - 1] = owner ? lattice[corner_key(key, c, 1)] : 0;
+      }
+      if (lumped_mass) {
+        // each particle carries 1/2^dim of the volume of every cell it is a corner of
+        int nowned = 0;
+        for (int c = 0; c < ncorner; c++)
+          if (cell_at(corner_key(key, c, -1))) nowned++;
+        atom->rmass[i] = material[type[i]].rho * pow(L, dim) * MAX(nowned, 1) / ncorner;
+      }
+    }
+    if (cells) mark_cells_modified();
+    if (lumped_mass) mark_mass_modified();
+  }
 
   stats[NPART] = total[0];
   stats[NAXIAL] = total[1];
   stats[NDIAG] = total[2];
-  stats[NCUBE] = ncube;
+  stats[NCUBE] = ncell;
   stats[SPACING] = L;
-  stats[VOLUME] = ncube * L * L * L;
+  stats[VOLUME] = ncell * pow(L, dim);
   stats[SUML2] = total[1] * L * L + total[2] * 2.0 * L * L;
   stats[EPSILON] = phys::lsm_epsilon(total[2], total[0]);
   stats[NVX] = nv[0];
   stats[NVY] = nv[1];
   stats[NVZ] = nv[2];
-  if (ncube == 0.0) error->all(FLERR, "Fix sphlsm/solid: group {} forms no complete lattice cube", group->names[igroup]);
 
   // constants per material (pressure -> force/area through nktv2p)
 
@@ -296,44 +398,35 @@ void FixSPHLSMSolid::lattice_setup()
   for (int t = 1; t <= atom->ntypes; t++) {
     if (!material[t].set) continue;
     const Material &m = material[t];
+    const double E = m.E / force->nktv2p;
+    const double mref = m.rho * pow(L, dim);
     double *c = &constants[t * NCONST];
-    c[0] = phys::lsm_k_initial(m.E / force->nktv2p, m.nu, stats[SUML2], stats[EPSILON], stats[VOLUME], lambda);
-    c[4] = phys::lsm_b_initial(m.zeta, c[0], m.rho * L * L * L);
-    const auto kg = phys::lsm_k_global(c[0], nvv);
-    const auto bg = phys::lsm_k_global(c[4], nvv);
-    c[1] = kg.x; c[2] = kg.y; c[3] = kg.z;
-    c[5] = bg.x; c[6] = bg.y; c[7] = bg.z;
-  }
-
-  // lumped masses: each particle carries 1/8 of the volume of each cube it is a corner of
-
-  if (lumped_mass) {
-    double *rmass = atom->rmass;
-    int lonely = 0;
-    for (int n = 0; n < nme; n++) {
-      const int64_t key = mykeys[n];
-      const int64_t a = key >> (2 * KEYBITS), b = (key >> KEYBITS) & keymax, c = key & keymax;
-      int ncorner = 0;
-      for (int k = 0; k < 8; k++)
-        if (cube_at(key_of(a - (k & 1), b - ((k >> 1) & 1), c - ((k >> 2) & 1)))) ncorner++;
-      if (ncorner == 0) {
-        lonely++;
-        ncorner = 1;
-      }
-      const int i = myindex[n];
-      rmass[i] = material[type[i]].rho * L * L * L * ncorner / 8.0;
+    if (model == LSM_PAPER) {
+      if (have_cells || nv[2] < 1) error->all(FLERR, "Fix sphlsm/solid model paper needs the undeformed 3-D lattice");
+      c[C_KINIT] = phys::lsm_k_initial(E, m.nu, stats[SUML2], stats[EPSILON], stats[VOLUME], lambda);
+      c[C_BINIT] = phys::lsm_b_initial(m.zeta, c[C_KINIT], mref);
+      const auto kg = phys::lsm_k_global(c[C_KINIT], nvv);
+      const auto bg = phys::lsm_k_global(c[C_BINIT], nvv);
+      c[C_KGX] = kg.x; c[C_KGY] = kg.y; c[C_KGZ] = kg.z;
+      c[C_BGX] = bg.x; c[C_BGY] = bg.y; c[C_BGZ] = bg.z;
+    } else {
+      const auto cc = phys::lsm_cell_constants(E, m.nu, L, dim);
+      const double kbulk = (dim == 3 ? 4.0 : 2.0) * cc.k_axial;    // a bulk axial connection's spring
+      const double tau = phys::lsm_b_initial(m.zeta, kbulk, mref) / kbulk;
+      c[C_KINIT] = kbulk;
+      c[C_BINIT] = tau * kbulk;
+      c[C_KAXIAL] = cc.k_axial;
+      c[C_KDIAG] = cc.k_diag;
+      c[C_KVOL] = cc.k_vol;
+      c[C_BAXIAL] = tau * cc.k_axial;
+      c[C_BDIAG] = tau * cc.k_diag;
     }
-    int nlonely;
-    MPI_Allreduce(&lonely, &nlonely, 1, MPI_INT, MPI_SUM, world);
-    if (nlonely && comm->me == 0)
-      error->warning(FLERR, "Fix sphlsm/solid: {} particles are corners of no cube; they get the mass of one corner", nlonely);
-    mark_mass_modified();
   }
 
   if (comm->me == 0)
-    utils::logmesg(lmp, "fix sphlsm/solid {}: {} particles, {} axial + {} diagonal connections, {} cubes "
-                   "({} x {} x {} box), L = {}, eps = {:.6g}\n", id, stats[NPART], stats[NAXIAL], stats[NDIAG],
-                   stats[NCUBE], nv[0], nv[1], nv[2], L, stats[EPSILON]);
+    utils::logmesg(lmp, "fix sphlsm/solid {}: model {}, {} particles, {} axial + {} diagonal connections, {} cells{}, L = {}\n",
+                   id, model == LSM_CELL ? "cell" : "paper", stats[NPART], stats[NAXIAL], stats[NDIAG], stats[NCUBE],
+                   have_cells ? " (stored)" : fmt::format(" ({} x {} x {} box)", nv[0], nv[1], nv[2]), L);
   computed = 1;
 }
 
@@ -394,7 +487,9 @@ double FixSPHLSMSolid::compute_vector(int n)
 }
 
 /* ----------------------------------------------------------------------
-   row = atom type - 1; columns: k_init, kg_x, kg_y, kg_z, b_init, bg_x, bg_y, bg_z
+   row = atom type - 1; columns: k_init, kg_x, kg_y, kg_z, b_init, bg_x,
+   bg_y, bg_z (paper model; for the cell model k_init, b_init are a bulk
+   axial connection's), k_axial, k_diag, K_v, b_axial, b_diag (cell model)
 ------------------------------------------------------------------------- */
 
 double FixSPHLSMSolid::compute_array(int i, int j)

@@ -14,6 +14,7 @@ FixStyle(sphlsm/solid,FixSPHLSMSolid);
 
 #include "fix.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -21,6 +22,8 @@ namespace LAMMPS_NS {
 class FixSPHLSMSolid : public Fix {
  public:
   FixSPHLSMSolid(class LAMMPS *, int, char **);
+  ~FixSPHLSMSolid() override;
+  void post_constructor() override;
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -40,18 +43,22 @@ class FixSPHLSMSolid : public Fix {
     int set;
   };
   std::vector<Material> material;    // per atom type [ntypes+1]
+  int model;                         // SPHLSM_NS::LSMModel of this body
+  int correction;                    // paper model: local correction of Eqs. 8-10
   double lambda;                     // shape coefficient of Eq. 13
   double ct;                         // time-step coefficient of Eq. 25
   int timestep_flag;                 // 1: set the MD time step to dt_LSM every step
   int lumped_mass;                   // 1: rmass = rho L^3 (corner cubes)/8 at the first run
   int computed;                      // 1 once the constants exist (first run or restart)
   double stats[NSTATS];
-  std::vector<double> constants;     // per type: k_init, kg[3], b_init, bg[3]
+  std::vector<double> constants;     // per type, NCONST columns (see compute_array)
   class BondSPHLSMSpring *spring;
+  std::string id_cellfix;            // fix property/atom holding the cells, if we made it
 
   void lattice_setup();
   virtual void sync_lattice_to_host() {}
   virtual void mark_mass_modified() {}
+  virtual void mark_cells_modified() {}
   double dt_lsm();
   void reset_timestep(double);
 };

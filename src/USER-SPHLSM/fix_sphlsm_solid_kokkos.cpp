@@ -27,7 +27,7 @@ FixSPHLSMSolidKokkos<DeviceType>::FixSPHLSMSolidKokkos(LAMMPS *lmp, int narg, ch
 
 template <class DeviceType> void FixSPHLSMSolidKokkos<DeviceType>::sync_lattice_to_host()
 {
-  atomKK->sync(Host, X_MASK | TYPE_MASK | MASK_MASK | TAG_MASK | BOND_MASK | RMASS_MASK);
+  atomKK->sync(Host, X_MASK | TYPE_MASK | MASK_MASK | TAG_MASK | BOND_MASK | RMASS_MASK | IARRAY_MASK);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -35,6 +35,13 @@ template <class DeviceType> void FixSPHLSMSolidKokkos<DeviceType>::sync_lattice_
 template <class DeviceType> void FixSPHLSMSolidKokkos<DeviceType>::mark_mass_modified()
 {
   atomKK->modified(Host, RMASS_MASK);
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void FixSPHLSMSolidKokkos<DeviceType>::mark_cells_modified()
+{
+  atomKK->modified(Host, IARRAY_MASK);
 }
 
 namespace LAMMPS_NS {

@@ -33,6 +33,7 @@ template <class DeviceType> class FixSPHLSMSolidKokkos : public FixSPHLSMSolid {
  protected:
   void sync_lattice_to_host() override;
   void mark_mass_modified() override;
+  void mark_cells_modified() override;
 };
 
 }    // namespace LAMMPS_NS

@@ -127,6 +127,106 @@ namespace phys {
     return m_a * m_b / ((m_a + m_b) * kmax);
   }
 
+
+  /* ======================================================================
+     Calibrated lattice model: per-cell assembly with a volumetric term
+     (the beam issue, doc/sphlsm_model.rst).  A cell is a lattice cube (3-D)
+     or square (2-D, per unit thickness) with 2^DIM corners; corner c sits
+     at the owner (corner 0) plus L times the bits of c (bit 0 = +x, 1 = +y,
+     2 = +z).  Each cell adds its share to its axial edges (corners one bit
+     apart) and face diagonals (two bits apart), and a volumetric energy
+     (1/2) K_v L^DIM theta^2, theta = sum_axial (r_e - L) / (2^(DIM-1) L).
+  ====================================================================== */
+
+  template <class T> struct CellConstants {
+    T k_axial;    ///< spring constant one cell gives each of its axial edges
+    T k_diag;     ///< ... each of its face diagonals
+    T k_vol;      ///< volumetric modulus K_v (pressure units; may be < 0)
+  };
+
+  /// Constants of one cell that make a Cubic-II lattice isotropic with the
+  /// requested E and nu.  Equal springs on both connection types give Lame
+  /// lambda = mu = k/L (3-D); a square lattice needs k_axial = 2 k_diag, then
+  /// lambda = mu = k_diag (2-D, plane strain, per unit thickness).  The
+  /// volumetric term adds K_v to lambda: K_v = E (4 nu - 1)/(2 (1 + nu)(1 - 2 nu)).
+  /// Cells share an interior axial edge 4 times (2 in 2-D), a face diagonal
+  /// twice (once in 2-D).
+  template <class T> SPHLSM_INLINE CellConstants<T> lsm_cell_constants(T E, T nu, T L, int dim)
+  {
+    const T mu = E / (T(2) * (T(1) + nu));
+    const T kv = E * (T(4) * nu - T(1)) / (T(2) * (T(1) + nu) * (T(1) - T(2) * nu));
+    if (dim == 3) return {mu * L / T(4), mu * L / T(2), kv};
+    return {mu, mu, kv};    // 2-D: (2 mu)/2 per cell on axial edges, mu on diagonals
+  }
+
+  template <class T> struct CellOut {
+    T energy;      ///< springs + volumetric term of the cell
+    T virial[6];   ///< sum over its springs of del (x) f: xx yy zz xy xz yz
+  };
+
+  /// Forces on the 2^DIM corners of one cell (positions x, velocities v),
+  /// rest lengths L and sqrt(2) L, damping b_axial, b_diag on the relative
+  /// normal velocity of each spring.
+  template <class T, int DIM>
+  SPHLSM_INLINE CellOut<T> lsm_cell_forces(const Vec3<T> *x, const Vec3<T> *v, const CellConstants<T> &c,
+                                           T b_axial, T b_diag, T L, Vec3<T> *f)
+  {
+    constexpr int NC = 1 << DIM;
+    constexpr T SHARE = T(1 << (DIM - 1));    // cells around an interior axial edge
+    CellOut<T> out = {T(0), {T(0), T(0), T(0), T(0), T(0), T(0)}};
+    for (int a = 0; a < NC; a++) f[a] = {T(0), T(0), T(0)};
+
+    // volumetric strain of the cell from its axial edges
+    T theta = T(0);
+    for (int a = 0; a < NC; a++)
+      for (int bit = 1; bit < NC; bit <<= 1)
+        if (!(a & bit)) {
+          const int b = a | bit;
+          const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
+          theta += sqrt(dx * dx + dy * dy + dz * dz) - L;
+        }
+    theta /= SHARE * L;
+    T lpow = L;
+    for (int d = 1; d < DIM; d++) lpow *= L;
+    out.energy = T(0.5) * c.k_vol * lpow * theta * theta;
+    const T fvol = c.k_vol * lpow * theta / (SHARE * L);    // tension along every axial edge
+
+    // springs: axial edges (one bit apart) and face diagonals (two bits apart)
+    for (int a = 0; a < NC; a++)
+      for (int b = a + 1; b < NC; b++) {
+        const int diff = a ^ b;
+        const int nbits = (diff & 1) + ((diff >> 1) & 1) + ((diff >> 2) & 1);
+        if (nbits > 2) continue;
+        const bool axial = nbits == 1;
+        const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
+        const T r = sqrt(dx * dx + dy * dy + dz * dz);
+        const T rinv = r > T(0) ? T(1) / r : T(0);
+        const T nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
+        const T dl = r - (axial ? L : T(M_SQRT2) * L);
+        const T k = axial ? c.k_axial : c.k_diag;
+        const T vn = (v[a].x - v[b].x) * nx + (v[a].y - v[b].y) * ny + (v[a].z - v[b].z) * nz;
+        const T fmag = -(k * dl + (axial ? b_axial : b_diag) * vn + (axial ? fvol : T(0)));
+        const T fx = fmag * nx, fy = fmag * ny, fz = fmag * nz;
+        f[a].x += fx; f[a].y += fy; f[a].z += fz;
+        f[b].x -= fx; f[b].y -= fy; f[b].z -= fz;
+        out.energy += T(0.5) * k * dl * dl;
+        out.virial[0] += dx * fx; out.virial[1] += dy * fy; out.virial[2] += dz * fz;
+        out.virial[3] += dx * fy; out.virial[4] += dx * fz; out.virial[5] += dy * fz;
+      }
+    return out;
+  }
+
+  /// Stiffness that stands for one connection of a cell-model body in the
+  /// time step of Eq. 25: the bulk axial constant, scaled by how much the
+  /// volumetric term raises a bulk particle's largest diagonal stiffness
+  /// (springs 6 k_bulk; 8 cubes add 3 |K_v| L / 2 in 3-D, 4 squares add
+  /// 2 |K_v| in 2-D).  With K_v = 0 it is the paper's per-connection k.
+  template <class T> SPHLSM_INLINE T lsm_cell_stiffness_bound(const CellConstants<T> &c, T L, int dim)
+  {
+    if (dim == 3) return T(4) * c.k_axial + fabs(c.k_vol) * L / T(4);
+    return T(2) * c.k_axial + T(2) * fabs(c.k_vol) / T(3);
+  }
+
 }    // namespace phys
 }    // namespace SPHLSM_NS
 

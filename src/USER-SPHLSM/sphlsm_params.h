@@ -1,0 +1,32 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Plain parameter structs shared by the plain and the Kokkos styles.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SPHLSM_PARAMS_H
+#define LMP_SPHLSM_PARAMS_H
+
+namespace SPHLSM_NS {
+
+/// Elastic model of an atom type: none, the seed's (Eqs. 5-16), or the
+/// calibrated per-cell model (springs per cell + volumetric term).
+enum LSMModel { LSM_NONE = 0, LSM_PAPER = 1, LSM_CELL = 2 };
+
+/// Everything the lattice forces need to know about one atom type.
+struct LSMMaterial {
+  int model;          ///< LSMModel
+  int correction;     ///< paper: 1 = local correction of Eqs. 8-10
+  double kg[3];       ///< paper: global spring constants per direction (force/length)
+  double bg[3];       ///< paper: global damping constants per direction (force time/length)
+  double cell_k[3];   ///< cell: k_axial, k_diag per cell share, K_v (pressure)
+  double cell_b[2];   ///< cell: damping per cell share, axial and diagonal
+  double L;           ///< lattice spacing of the body
+};
+
+}    // namespace SPHLSM_NS
+
+#endif

@@ -1,0 +1,108 @@
+"""fix sphlsm/solid model cell (the default): springs assembled per lattice
+cell plus a volumetric term per cell (doc/sphlsm_model.rst).  Connection
+weights against a hand count, the volumetric force on a dilated cube in
+closed form, the patch test, the effective E and nu, parity and restart."""
+
+import math
+
+import numpy as np
+import pytest
+
+import harness
+from harness import lattice, solid
+
+L = 0.01
+
+
+def constants(E, nu, L=L):
+    mu = E / (2 * (1 + nu))
+    kv = E * (4 * nu - 1) / (2 * (1 + nu) * (1 - 2 * nu))
+    return mu * L / 4, mu * L / 2, kv    # per cell: axial share, diagonal share, K_v
+
+
+@pytest.mark.parametrize("atom, partner, weight", [
+    ((0, 0, 0), (1, 0, 0), 0.25),    # block edge: 1 cell of 4
+    ((1, 0, 0), (1, 1, 0), 0.50),    # block face: 2 cells
+    ((1, 1, 0), (2, 1, 0), 0.50),
+    ((1, 1, 0), (1, 1, 1), 1.00),    # leaves the face: 4 cells
+    ((1, 1, 1), (2, 1, 1), 1.00),    # bulk: 4 cells
+    ((0, 0, 0), (1, 1, 0), 0.50),    # face diagonal on the surface: 1 cell of 2
+    ((1, 1, 1), (2, 2, 1), 1.00),    # face diagonal in the bulk: 2 cells
+])
+def test_connection_weights_by_hand(mode, atom, partner, weight):
+    """At nu = 1/4 the volumetric term vanishes; moving one particle by a tiny
+    delta along a connection then pulls its partner with w k delta, w the
+    share of cells holding the connection (k = mu L on both types)."""
+    E, nu = 1.0e7, 0.25
+    delta = 1e-7 * L
+    a, b = np.array(atom), np.array(partner)
+    n = (b - a) / np.linalg.norm(b - a)
+    cmds = lattice.block((4, 4, 4), L=L, materials=[f"material * E {E} nu {nu} rho 1000"]) + ["run 0"] + [
+        f"region mover block {a[0] - 0.1} {a[0] + 0.1} {a[1] - 0.1} {a[1] + 0.1} {a[2] - 0.1} {a[2] + 0.1} units lattice",
+        "group mover region mover",
+        f"displace_atoms mover move {float(delta * n[0])!r} {float(delta * n[1])!r} {float(delta * n[2])!r} units box", "run 0"]
+    res = harness.run(mode, cmds, atoms=["x", "f"]).check()
+    ib = np.argmin(np.linalg.norm(res["x"] - b * L, axis=1))
+    k = E / (2 * (1 + nu)) * L
+    assert res["f"][ib] @ (-n) == pytest.approx(-weight * k * delta, rel=1e-5)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
+def test_volumetric_force_on_dilated_cube(mode, nu):
+    """One cube dilated by (1+e): theta = 3e; every corner feels, per axis,
+    k_axial L e + K_v L^2 theta / 4 from its three edges and 2 k_diag L e from
+    its three face diagonals, pointing inwards."""
+    E, e = 1.0e7, 1.0e-3
+    cmds = lattice.block((2, 2, 2), L=L, materials=[f"material * E {E} nu {nu} rho 1000"]) + ["run 0"] + [
+        f"displace_atoms all ramp x 0 {e * L!r} x 0 {L} units box",
+        f"displace_atoms all ramp y 0 {e * L!r} y 0 {L} units box",
+        f"displace_atoms all ramp z 0 {e * L!r} z 0 {L} units box",
+        "thermo_style custom step ebond", "variable eb equal ebond", "run 0"]
+    res = harness.run(mode, cmds, atoms=["x", "f"], variables=["eb"]).check()
+    ka, kd, kv = constants(E, nu)
+    theta = 3 * e
+    fax = ka * L * e + kv * L * L * theta / 4
+    per_axis = fax + 2 * kd * L * e
+    sign = np.where(res["x"] < 0.5 * L, 1.0, -1.0)    # corners at 0 pulled to +, at L to -
+    assert res["f"] == pytest.approx(sign * per_axis, rel=1e-9)
+    energy = 12 * 0.5 * ka * (L * e) ** 2 + 12 * 0.5 * kd * (math.sqrt(2) * L * e) ** 2 + 0.5 * kv * L ** 3 * theta ** 2
+    assert res.variables["eb"] == pytest.approx(energy, rel=1e-9)
+
+
+STRAIN = np.array([[1.0, 0.3, -0.2], [0.3, -0.5, 0.4], [-0.2, 0.4, 0.8]]) * 1e-4
+
+
+def affine(strain, center):
+    """displace_atoms commands applying x -> x + strain (x - center)."""
+    cmds = []
+    for d, name in enumerate("xyz"):
+        terms = "+".join(f"({float(strain[d, k])!r})*({c}-({center[k]!r}))" for k, c in enumerate("xyz"))
+        cmds += [f"variable d{name} atom {terms}"]
+    return cmds + ["variable zero atom 0", "displace_atoms all move v_dx v_dy v_dz units box"]
+
+
+def test_patch_test(mode):
+    """A uniform strain leaves every interior particle force-free and gives
+    every interior cell the same stress: the cell model passes the patch test
+    to round-off."""
+    n = 6
+    cmds = (lattice.block((n, n, n), L=L, materials=["material * E 1.0e7 nu 0.3 rho 1000"]) + ["run 0"]
+            + affine(STRAIN, [0.025] * 3)
+            + ["compute st all stress/atom NULL bond", "compute sm all reduce sum c_st[1]",
+               "thermo_style custom step c_sm", "run 0"])
+    res = harness.run(mode, cmds, atoms=["x", "f", ("c_st", 6)]).check()
+    idx = np.rint(res["x"] / L).astype(int)
+    interior = np.all((idx >= 1) & (idx <= n - 2), axis=1)
+    deep = np.all((idx >= 2) & (idx <= n - 3), axis=1)
+    fscale = np.abs(res["f"]).max()
+    assert np.abs(res["f"][interior]).max() <= 1e-10 * fscale
+    st = res["c_st"][deep]
+    assert np.abs(st - st.mean(axis=0)).max() <= 1e-10 * np.abs(st).max()
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
+def test_effective_moduli_3d(mode, nu):
+    from sphlsm.elastic import measure
+    out = measure(E=1.0e7, nu=nu, dim=3, mode=mode)
+    assert out["E_eff"] == pytest.approx(1.0e7, rel=1e-3)
+    assert out["nu_eff"] == pytest.approx(nu, abs=1e-3)
