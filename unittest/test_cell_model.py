@@ -4,6 +4,7 @@ weights against a hand count, the volumetric force on a dilated cube in
 closed form, the patch test, the effective E and nu, parity and restart."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -106,3 +107,92 @@ def test_effective_moduli_3d(mode, nu):
     out = measure(E=1.0e7, nu=nu, dim=3, mode=mode)
     assert out["E_eff"] == pytest.approx(1.0e7, rel=1e-3)
     assert out["nu_eff"] == pytest.approx(nu, abs=1e-3)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
+def test_effective_moduli_2d(mode, nu):
+    """Square lattice, plane strain: k_axial = 2 k_diag per unit thickness
+    and the area term reproduce E and nu."""
+    from sphlsm.elastic import measure
+    out = measure(E=1.0e7, nu=nu, dim=2, mode=mode)
+    assert out["E_eff"] == pytest.approx(1.0e7, rel=1e-3)
+    assert out["nu_eff"] == pytest.approx(nu, abs=1e-3)
+    assert out["anisotropy"] < 1e-3
+
+
+def test_patch_test_2d(mode):
+    n = 7
+    strain = STRAIN.copy()
+    strain[2, :] = strain[:, 2] = 0.0
+    cmds = (lattice.block((n, n, 1), L=L, dim=2, materials=["material * E 1.0e7 nu 0.45 rho 1000"]) + ["run 0"]
+            + affine(strain, [0.03, 0.03, 0.0])
+            + ["compute st all stress/atom NULL bond", "compute sm all reduce sum c_st[1]",
+               "thermo_style custom step c_sm", "run 0"])
+    res = harness.run(mode, cmds, atoms=["x", "f", ("c_st", 6)]).check()
+    idx = np.rint(res["x"][:, :2] / L).astype(int)
+    interior = np.all((idx >= 1) & (idx <= n - 2), axis=1)
+    deep = np.all((idx >= 2) & (idx <= n - 3), axis=1)
+    assert np.abs(res["f"][interior]).max() <= 1e-10 * np.abs(res["f"]).max()
+    st = res["c_st"][deep]
+    assert np.abs(st - st.mean(axis=0)).max() <= 1e-10 * np.abs(st).max()
+
+
+def cell_block(n=(6, 5, 4), newton="on", dim=3):
+    mats = ["material 1 E 1.0e7 nu 0.3 rho 1000 damping 0.3", "material 2 E 4.0e7 nu 0.45 rho 1200 damping 0.1"]
+    return (lattice.block(n, L=L, newton=newton, ntypes=2, types_by_x=[(3, 2)], materials=mats, dim=dim,
+                          mass="lumped")
+            + solid.output_variables(2) + ["run 0"] + lattice.perturb(0.05 * L, velocity=0.05, dim=dim)
+            + ["thermo_style custom step ebond", "variable eb equal ebond", "run 0"])
+
+
+@pytest.fixture(scope="module")
+def cell_plain():
+    return {(newton, dim): harness.run("plain", cell_block(newton=newton, dim=dim), atoms=["f"],
+                                       variables=["eb", "dtlsm"]).check()
+            for newton in ("on", "on off") for dim in (2, 3)}
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("newton", ["on", "on off"])
+def test_cell_parity(mode, cell_plain, newton, dim):
+    """Two materials, lumped masses, damping, a deformed and moving block:
+    plain, /kk and 2 ranks agree (1e-10 relative; with newton_bond off the
+    ghost corners' forces return through newton_pair's reverse comm)."""
+    ref = cell_plain[(newton, dim)]
+    res = ref if mode == "plain" else harness.run(mode, cell_block(newton=newton, dim=dim), atoms=["f"],
+                                                  variables=["eb", "dtlsm"]).check()
+    tol = 1e-12 if mode == "mpi" else 1e-10
+    assert np.abs(res["f"] - ref["f"]).max() <= tol * np.abs(ref["f"]).max()
+    assert res.variables["eb"] == pytest.approx(ref.variables["eb"], rel=tol)
+    assert res.variables["dtlsm"] == pytest.approx(ref.variables["dtlsm"], rel=tol)
+
+
+def test_newton_off_is_an_error():
+    cmds = [c.replace("newton on", "newton off") for c in lattice.block((3, 3, 3))] + ["run 0"]
+    res = harness.run("plain", cmds)
+    assert "model cell needs 'newton on'" in res.error
+
+
+def test_restart_and_data_file_keep_cells(tmp_path):
+    """Cells travel in restart files and (declared with fix property/atom) in
+    data files, so a deformed body can be read back and computed the same."""
+    base = cell_block(n=(5, 4, 4))
+    r1 = harness.run("plain", base + [f"write_restart {tmp_path}/c.restart", f"write_data {tmp_path}/c.data"],
+                     atoms=["f", ("i2_sphlsm_cell", 7)], variables=["eb"]).check()
+    assert np.count_nonzero(r1["i2_sphlsm_cell"][:, 0]) == 4 * 3 * 3
+    solid_fix = ("fix solid all sphlsm/solid material 1 E 1.0e7 nu 0.3 rho 1000 damping 0.3 "
+                 "material 2 E 4.0e7 nu 0.45 rho 1200 damping 0.1 mass lumped")
+    tail = [solid_fix, "comm_modify vel yes cutoff 0.023", "thermo_style custom step ebond", "variable eb equal ebond",
+            "run 0"]
+    r2 = harness.run("plain", ["atom_modify map array", f"read_restart {tmp_path}/c.restart",
+                               "fix rm all property/atom rmass ghost yes"] + tail,
+                     atoms=["f"], variables=["eb"]).check()
+    assert np.abs(r2["f"] - r1["f"]).max() <= 1e-13 * np.abs(r1["f"]).max()
+    head = ["units si", "atom_style bond", "atom_modify map array", "bond_style sphlsm/spring",
+            "pair_style zero 0.015", "fix rm all property/atom rmass ghost yes",
+            "fix cells all property/atom i2_sphlsm_cell 7",
+            f"read_data {tmp_path}/c.data fix rm NULL rm fix cells NULL SPHLSM_CELL_solid",
+            "special_bonds lj/coul 1 1 1"]
+    r3 = harness.run("plain", head + tail, atoms=["f"], variables=["eb"])
+    r3.check()
+    assert np.abs(r3["f"] - r1["f"]).max() <= 1e-10 * np.abs(r1["f"]).max()

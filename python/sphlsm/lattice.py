@@ -41,8 +41,7 @@ def block(n=(4, 4, 4), L=0.01, newton="on", ntypes=1, types_by_x=None, materials
         cmds += [f"region paint{t} block {xmin - 0.01} INF INF INF INF INF", f"set region paint{t} type {t}"]
     if mass == "lumped":
         cmds += ["fix rm all property/atom rmass ghost yes", f"set group all mass {rho * L ** dim}"]
-    else:
-        cmds += [f"mass * {rho * L ** dim}"]
+    cmds += [f"mass * {rho * L ** dim}"]    # per-type masses too: data files need them
     cmds += [
         "reset_atoms id sort yes",    # the same IDs on any number of ranks
         f"pair_style zero {1.5 * L}",
@@ -55,8 +54,8 @@ def block(n=(4, 4, 4), L=0.01, newton="on", ntypes=1, types_by_x=None, materials
         f"create_bonds many all all 2 {1.40 * L} {1.42 * L}",
         "special_bonds lj/coul 1 1 1",
     ]
-    # the cell model needs ghosts out to a cell's far corner, sqrt(3) L; LAMMPS asks
-    # for 1.5 times the longest bond (sqrt(2) L)
+    # ghosts must hold the corners of cells owned across a subdomain boundary
+    # (one spacing L); LAMMPS asks for 1.5 times the longest bond (sqrt(2) L)
     cmds += [f"comm_modify cutoff {2.3 * L}" + (" vel yes" if comm_vel else "")]
     if solid:
         opts = [f"model {model}"] + ([] if correction else ["correction no"])
@@ -72,13 +71,14 @@ def connection_counts(a, b, c):
     return axial, diag
 
 
-def perturb(amplitude, seed=4711, velocity=0.0):
+def perturb(amplitude, seed=4711, velocity=0.0, dim=3):
     """Commands that displace every atom randomly (independent of the domain
     decomposition) and optionally give a smooth velocity field."""
-    cmds = [f"displace_atoms all random {amplitude} {amplitude} {amplitude} {seed} units box"]
+    az = amplitude if dim == 3 else 0.0
+    cmds = [f"displace_atoms all random {amplitude} {amplitude} {az} {seed} units box"]
     if velocity:
         cmds += [f"variable vx atom {velocity}*sin(300*y+1)",
-                 f"variable vy atom {velocity}*cos(200*z)",
+                 f"variable vy atom {velocity}*cos(200*z+300*x)",
                  f"variable vz atom {velocity}*sin(250*x+2)",
-                 "velocity all set v_vx v_vy v_vz units box"]
+                 "velocity all set v_vx v_vy " + ("v_vz" if dim == 3 else "NULL") + " units box"]
     return cmds

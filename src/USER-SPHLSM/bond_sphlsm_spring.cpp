@@ -212,7 +212,7 @@ void BondSPHLSMSpring::build_cells()
   if (anymissing) {
     if (missing)
       error->one(FLERR, "Bond style sphlsm/spring: cell corner atom {} is not on this rank or its ghosts: "
-                 "the ghost cutoff must reach sqrt({}) L (comm_modify cutoff)", missing_tag, cell_dim);
+                 "the ghost cutoff must exceed one lattice spacing (comm_modify cutoff)", missing_tag);
     error->all(FLERR, "Bond style sphlsm/spring: cell corners missing");
   }
   cell_stamp = neighbor->ncalls;
