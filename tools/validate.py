@@ -16,10 +16,11 @@ from registry import ROOT
 
 # name: (description, script, quick arguments, full arguments)
 CASES = {
-    "cantilever": ("LSM cantilever vs Timoshenko (seed section IV), paper model",
-                   "examples/cantilever/cantilever.py",
-                   ["--N", "4", "--E", "1e7"],
-                   ["--N", "4", "6", "8", "--E", "1e7", "1e8"]),
+    "beam": ("LSM cantilever vs Timoshenko (seed section IV), cell and paper models",
+             "examples/beam/beam.py",
+             ["--N", "4", "6", "--E", "1e7", "1e8", "--model", "cell", "paper", "--protocol", "relax", "--moduli"],
+             ["--N", "4", "6", "8", "10", "12", "--E", "1e7", "1e8", "--model", "cell", "paper",
+              "--paper-max-N", "10", "--moduli", "--plots"]),
 }
 
 

@@ -28,6 +28,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
@@ -39,11 +40,28 @@ static inline phys::Vec3<double> vec(const double *a)
   return {a[0], a[1], a[2]};
 }
 
+template <class T> static inline phys::Vec3<T> cast(const phys::Vec3<double> &a)
+{
+  return {T(a.x), T(a.y), T(a.z)};
+}
+
+// one force contribution: straight into f in double mode, else into the sums
+template <class T, bool COMPENSATED>
+static inline void add_force(double **f, phys::Sum3<T, COMPENSATED> *sum, int i, T fx, T fy, T fz)
+{
+  if constexpr (std::is_same_v<T, double> && !COMPENSATED) {
+    f[i][0] += fx;
+    f[i][1] += fy;
+    f[i][2] += fz;
+  } else
+    sum[i].add(fx, fy, fz);
+}
+
 /* ---------------------------------------------------------------------- */
 
 BondSPHLSMSpring::BondSPHLSMSpring(LAMMPS *_lmp) :
     Bond(_lmp), r0(nullptr), weight(nullptr), any_paper(0), any_cell(0), any_correction(0), damping(0),
-    check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
+    precision(PREC_DOUBLE), check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
     cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1)
 {
   comm_forward = 3;
@@ -74,15 +92,52 @@ void BondSPHLSMSpring::compute(int eflag, int vflag)
   if (check_pending)
     check_materials(neighbor->nbondlist, [&](int n, int m) { return atom->type[neighbor->bondlist[n][m]]; });
   dt2_min = BIG;
-  if (any_paper) compute_paper();
-  if (any_cell) compute_cells();
+  if (precision == PREC_FLOAT) {
+    if (any_paper) compute_paper<float, false>();
+    if (any_cell) compute_cells<float, false>();
+    add_force_sums<float, false>(atom->nlocal + atom->nghost);
+  } else if (precision == PREC_KAHAN) {
+    if (any_paper) compute_paper<float, true>();
+    if (any_cell) compute_cells<float, true>();
+    add_force_sums<float, true>(atom->nlocal + atom->nghost);
+  } else {
+    if (any_paper) compute_paper<double, false>();
+    if (any_cell) compute_cells<double, false>();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   per-atom force sums of the float modes, zeroed; double sums go to f
+------------------------------------------------------------------------- */
+
+template <class T, bool COMPENSATED> phys::Sum3<T, COMPENSATED> *BondSPHLSMSpring::force_sums(int nall)
+{
+  if constexpr (std::is_same_v<T, double>) {
+    return nullptr;
+  } else {
+    auto &v = sum_vector<COMPENSATED>();
+    if ((int) v.size() < nall) v.resize(nall);
+    return v.data();
+  }
+}
+
+template <class T, bool COMPENSATED> void BondSPHLSMSpring::add_force_sums(int nall)
+{
+  auto &v = sum_vector<COMPENSATED>();
+  double **f = atom->f;
+  for (int i = 0; i < nall && i < (int) v.size(); i++) {
+    f[i][0] += v[i].x.value();
+    f[i][1] += v[i].y.value();
+    f[i][2] += v[i].z.value();
+    v[i] = phys::Sum3<float, COMPENSATED>();
+  }
 }
 
 /* ----------------------------------------------------------------------
    paper model over the bond list: cosine sums (Eqs. 8-10), then Eq. 5
 ------------------------------------------------------------------------- */
 
-void BondSPHLSMSpring::compute_paper()
+template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_paper()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -119,8 +174,9 @@ void BondSPHLSMSpring::compute_paper()
     comm->forward_comm(this);
   }
 
-  // pass 2: forces of Eq. 5
+  // pass 2: forces of Eq. 5, evaluated and summed in T
 
+  auto *sum = force_sums<T, COMPENSATED>(nall);
   const phys::Vec3<double> one = {1.0, 1.0, 1.0};
   double dt2 = BIG;
   for (int n = 0; n < nbondlist; n++) {
@@ -142,18 +198,11 @@ void BondSPHLSMSpring::compute_paper()
       dvy = v[i1][1] - v[i2][1];
       dvz = v[i1][2] - v[i2][2];
     }
-    const auto out = phys::lsm_spring_force(K, B, delx, dely, delz, r, r0[btype], dvx, dvy, dvz);
+    const auto out = phys::lsm_spring_force<T>(cast<T>(K), cast<T>(B), T(delx), T(dely), T(delz), T(r),
+                                               T(r0[btype]), T(dvx), T(dvy), T(dvz));
 
-    if (newton_bond || i1 < nlocal) {
-      f[i1][0] += out.f.x;
-      f[i1][1] += out.f.y;
-      f[i1][2] += out.f.z;
-    }
-    if (newton_bond || i2 < nlocal) {
-      f[i2][0] -= out.f.x;
-      f[i2][1] -= out.f.y;
-      f[i2][2] -= out.f.z;
-    }
+    if (newton_bond || i1 < nlocal) add_force(f, sum, i1, out.f.x, out.f.y, out.f.z);
+    if (newton_bond || i2 < nlocal) add_force(f, sum, i2, -out.f.x, -out.f.y, -out.f.z);
     if (evflag) ev_tally_xyz(i1, i2, nlocal, newton_bond, out.energy, out.f.x, out.f.y, out.f.z, delx, dely, delz);
     if (dt_flag) {
       const double ma = rmass ? rmass[i1] : mass[type[i1]];
@@ -220,7 +269,7 @@ void BondSPHLSMSpring::build_cells()
 
 /* ---------------------------------------------------------------------- */
 
-void BondSPHLSMSpring::compute_cells()
+template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
 {
   if (cell_stamp != neighbor->ncalls) build_cells();
 
@@ -232,17 +281,19 @@ void BondSPHLSMSpring::compute_cells()
   const double *mass = atom->mass;
   const LSMMaterial *mat = material.data();
   const double inv_nc = 1.0 / cell_nc;
+  auto *sum = force_sums<T, COMPENSATED>(atom->nlocal + atom->nghost);
 
   double dt2 = BIG;
   for (int n = 0; n < ncell; n++) {
     const int *corner = cell_corner[n];
-    phys::Vec3<double> xc[8], vc[8], fc[8];
+    phys::Vec3<T> xc[8], vc[8], fc[8];
     phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
     double ba = 0.0, bd = 0.0, mmin = BIG;
     for (int c = 0; c < cell_nc; c++) {
       const int i = corner[c];
-      xc[c] = vec(x[i]);
-      vc[c] = damping ? vec(v[i]) : phys::Vec3<double>{0.0, 0.0, 0.0};
+      // corners relative to corner 0, so that float keeps the cell's detail
+      xc[c] = {T(x[i][0] - x[corner[0]][0]), T(x[i][1] - x[corner[0]][1]), T(x[i][2] - x[corner[0]][2])};
+      vc[c] = damping ? phys::Vec3<T>{T(v[i][0]), T(v[i][1]), T(v[i][2])} : phys::Vec3<T>{T(0), T(0), T(0)};
       const LSMMaterial &m = mat[type[i]];
       cc.k_axial += m.cell_k[0] * inv_nc;    // a cell takes the mean of its corners' materials
       cc.k_diag += m.cell_k[1] * inv_nc;
@@ -252,14 +303,10 @@ void BondSPHLSMSpring::compute_cells()
       mmin = MIN(mmin, rmass ? rmass[i] : mass[type[i]]);
     }
     const double L = mat[type[corner[0]]].L;
-    const auto out = cell_dim == 3 ? phys::lsm_cell_forces<double, 3>(xc, vc, cc, ba, bd, L, fc)
-                                   : phys::lsm_cell_forces<double, 2>(xc, vc, cc, ba, bd, L, fc);
-    for (int c = 0; c < cell_nc; c++) {
-      const int i = corner[c];
-      f[i][0] += fc[c].x;
-      f[i][1] += fc[c].y;
-      f[i][2] += fc[c].z;
-    }
+    const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
+    const auto out = cell_dim == 3 ? phys::lsm_cell_forces<T, 3>(xc, vc, ct, T(ba), T(bd), T(L), fc)
+                                   : phys::lsm_cell_forces<T, 2>(xc, vc, ct, T(ba), T(bd), T(L), fc);
+    for (int c = 0; c < cell_nc; c++) add_force(f, sum, corner[c], fc[c].x, fc[c].y, fc[c].z);
     if (evflag) {
       // a cell is computed once, by the rank owning corner 0 (local)
       if (eflag_global) energy += out.energy;
@@ -300,7 +347,33 @@ void BondSPHLSMSpring::report_bad_material(int missing, int mixed)
 
 void BondSPHLSMSpring::settings(int narg, char **arg)
 {
-  if (narg > 0) error->all(FLERR, "Unknown bond_style sphlsm/spring keyword {}: the model is chosen in fix sphlsm/solid", arg[0]);
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "precision") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "bond_style sphlsm/spring precision", error);
+      if (strcmp(arg[iarg + 1], "double") == 0) precision = PREC_DOUBLE;
+      else if (strcmp(arg[iarg + 1], "float") == 0) precision = PREC_FLOAT;
+      else if (strcmp(arg[iarg + 1], "kahan") == 0) precision = PREC_KAHAN;
+      else error->all(FLERR, iarg + 1, "Bond_style sphlsm/spring precision must be double, float or kahan, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else
+      error->all(FLERR, iarg, "Unknown bond_style sphlsm/spring keyword {} (the elastic model is chosen in fix sphlsm/solid)", arg[iarg]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::write_restart_settings(FILE *fp)
+{
+  fwrite(&precision, sizeof(int), 1, fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &precision, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&precision, 1, MPI_INT, 0, world);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -14,6 +14,7 @@ BondStyle(sphlsm/spring,BondSPHLSMSpring);
 
 #include "bond.h"
 #include "sphlsm_params.h"
+#include "sphlsm_physics.h"
 
 #include <vector>
 
@@ -30,6 +31,8 @@ class BondSPHLSMSpring : public Bond {
   double equilibrium_distance(int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
   void write_data(FILE *) override;
   double single(int, double, int, int, double &) override;
   void *extract(const char *, int &) override;
@@ -52,6 +55,7 @@ class BondSPHLSMSpring : public Bond {
   double *weight;        // stiffness weight per bond type (paper model)
   std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
   int any_paper, any_cell, any_correction, damping;
+  int precision;         // SPHLSM_NS::LSMPrecision
   int check_pending;     // 1: verify materials (and rebuild tables) at the next compute()
 
   double **cosine_sum;   // paper model: sum_b |cos(theta_ab)_d| per atom [nmax][3]
@@ -67,8 +71,17 @@ class BondSPHLSMSpring : public Bond {
 
   void allocate();
   virtual void grow_cosine_sum(int);
-  void compute_paper();
-  void compute_cells();
+  template <class T, bool COMPENSATED> void compute_paper();
+  template <class T, bool COMPENSATED> void compute_cells();
+  template <class T, bool COMPENSATED> SPHLSM_NS::phys::Sum3<T, COMPENSATED> *force_sums(int nall);
+  template <class T, bool COMPENSATED> void add_force_sums(int nall);
+  std::vector<SPHLSM_NS::phys::Sum3<float, false>> sums_float;    // per-atom force sums, float modes
+  std::vector<SPHLSM_NS::phys::Sum3<float, true>> sums_kahan;
+  template <bool COMPENSATED> auto &sum_vector()
+  {
+    if constexpr (COMPENSATED) return sums_kahan;
+    else return sums_float;
+  }
   void report_bad_material(int, int);
 
   // type_of(n, m): atom type of end m (0, 1) of bond n of the bond list

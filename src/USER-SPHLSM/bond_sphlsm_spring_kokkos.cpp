@@ -21,6 +21,7 @@
 
 #include "sphlsm_physics.h"
 
+#include <type_traits>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -196,12 +197,9 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_pap
   // pass 2: forces, gathered per atom
 
   if (dt_flag && (int) d_dt2.extent(0) < ncsr) d_dt2 = Kokkos::View<double *, DeviceType>("sphlsm/spring:dt2", ncsr);
-  EV_FLOAT evp;
-  if (evflag)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<1>>(0, ncsr), *this, evp);
-  else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<0>>(0, ncsr), *this, evp);
-  ev += evp;
+  if (precision == PREC_FLOAT) launch_paper<PREC_FLOAT>(ev);
+  else if (precision == PREC_KAHAN) launch_paper<PREC_KAHAN>(ev);
+  else launch_paper<PREC_DOUBLE>(ev);
 
   if (dt_flag) {
     auto dt2v = d_dt2;
@@ -211,6 +209,18 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_pap
         KOKKOS_LAMBDA(const int i, double &m) { m = dt2v(i) < m ? dt2v(i) : m; }, Kokkos::Min<double>(dt2));
     dt2_min = MIN(dt2_min, dt2);
   }
+}
+
+template <class DeviceType>
+template <int PREC>
+void BondSPHLSMSpringKokkos<DeviceType>::launch_paper(EV_FLOAT &ev)
+{
+  EV_FLOAT evp;
+  if (evflag)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<1, PREC>>(0, ncsr), *this, evp);
+  else
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMSpringForce<0, PREC>>(0, ncsr), *this, evp);
+  ev += evp;
 }
 
 /* ----------------------------------------------------------------------
@@ -325,17 +335,19 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMSpringForce<EVFLAG>,
+template <int EVFLAG, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMSpringForce<EVFLAG, PREC>,
                                                                          const int &i, EV_FLOAT &ev) const
 {
+  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
+  phys::Sum3<T, PREC == PREC_KAHAN> fsum;
   const LSMMaterial &mi = d_material(type(i));
   const phys::Vec3<double> one = {1.0, 1.0, 1.0};
   const phys::Vec3<double> si = mi.correction ? phys::Vec3<double>{d_cosine_sum(i, 0), d_cosine_sum(i, 1), d_cosine_sum(i, 2)} : one;
   const phys::Vec3<double> kgi = {mi.kg[0], mi.kg[1], mi.kg[2]};
   const phys::Vec3<double> bgi = {mi.bg[0], mi.bg[1], mi.bg[2]};
   const double massi = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
-  double fx = 0.0, fy = 0.0, fz = 0.0, dt2 = BIG;
+  double dt2 = BIG;
   for (int p = d_row(i); p < d_row(i + 1); p++) {
     const int j = d_partner(p), bt = d_btype(p);
     const LSMMaterial &mj = d_material(type(j));
@@ -352,10 +364,9 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
       dvy = v(i, 1) - v(j, 1);
       dvz = v(i, 2) - v(j, 2);
     }
-    const auto out = phys::lsm_spring_force(K, B, delx, dely, delz, r, d_r0(bt), dvx, dvy, dvz);
-    fx += out.f.x;
-    fy += out.f.y;
-    fz += out.f.z;
+    const auto out = phys::lsm_spring_force<T>({T(K.x), T(K.y), T(K.z)}, {T(B.x), T(B.y), T(B.z)}, T(delx),
+                                               T(dely), T(delz), T(r), T(d_r0(bt)), T(dvx), T(dvy), T(dvz));
+    fsum.add(out.f.x, out.f.y, out.f.z);
     if (dt_on) {
       const double massj = rmass_flag ? double(rmass(j)) : double(mass(type(j)));
       const double t2 = phys::lsm_dt_squared(massi, massj, K);
@@ -373,9 +384,9 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
       }
     }
   }
-  f(i, 0) += fx;
-  f(i, 1) += fy;
-  f(i, 2) += fz;
+  f(i, 0) += fsum.x.value();
+  f(i, 1) += fsum.y.value();
+  f(i, 2) += fsum.z.value();
   if (dt_on) d_dt2(i) = dt2;
 }
 
@@ -438,19 +449,9 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cel
   if (cell_upload_stamp != neighbor->ncalls || cell_stamp != neighbor->ncalls) upload_cells();
   nc = cell_nc;
 
-  EV_FLOAT evc;
-  if (cell_dim == 3)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<3>>(0, ncell), *this, evc);
-  else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<2>>(0, ncell), *this, evc);
-  if (eflag_global) ev.evdwl += evc.evdwl;
-  if (vflag_global)
-    for (int k = 0; k < 6; k++) ev.v[k] += evc.v[k];
-
-  if (evflag)
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1>>(0, ncell_atoms), *this);
-  else
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0>>(0, ncell_atoms), *this);
+  if (precision == PREC_FLOAT) launch_cells<PREC_FLOAT>(ev);
+  else if (precision == PREC_KAHAN) launch_cells<PREC_KAHAN>(ev);
+  else launch_cells<PREC_DOUBLE>(ev);
 
   if (dt_flag && ncell > 0) {
     auto dt2v = d_celldt2;
@@ -462,23 +463,44 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cel
   }
 }
 
+template <class DeviceType>
+template <int PREC>
+void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
+{
+  EV_FLOAT evc;
+  if (cell_dim == 3)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<3, PREC>>(0, ncell), *this, evc);
+  else
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<2, PREC>>(0, ncell), *this, evc);
+  if (eflag_global) ev.evdwl += evc.evdwl;
+  if (vflag_global)
+    for (int k = 0; k < 6; k++) ev.v[k] += evc.v[k];
+
+  if (evflag)
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncell_atoms), *this);
+  else
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncell_atoms), *this);
+}
+
 /* ----------------------------------------------------------------------
    one cell: corner forces to the buffer, energy and virial reduced
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int DIM>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM>,
+template <int DIM, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM, PREC>,
                                                                          const int &n, EV_FLOAT &ev) const
 {
+  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
   constexpr int NC = 1 << DIM;
-  phys::Vec3<double> xc[NC], vc[NC], fc[NC];
+  phys::Vec3<T> xc[NC], vc[NC], fc[NC];
   phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
   double ba = 0.0, bd = 0.0, mmin = BIG;
   for (int c = 0; c < NC; c++) {
-    const int i = d_cell(n, c);
-    xc[c] = {x(i, 0), x(i, 1), x(i, 2)};
-    vc[c] = damping_on ? phys::Vec3<double>{v(i, 0), v(i, 1), v(i, 2)} : phys::Vec3<double>{0.0, 0.0, 0.0};
+    const int i = d_cell(n, c), i0 = d_cell(n, 0);
+    // corners relative to corner 0, so that float keeps the cell's detail
+    xc[c] = {T(x(i, 0) - x(i0, 0)), T(x(i, 1) - x(i0, 1)), T(x(i, 2) - x(i0, 2))};
+    vc[c] = damping_on ? phys::Vec3<T>{T(v(i, 0)), T(v(i, 1)), T(v(i, 2))} : phys::Vec3<T>{T(0), T(0), T(0)};
     const LSMMaterial &m = d_material(type(i));
     cc.k_axial += m.cell_k[0] / NC;    // a cell takes the mean of its corners' materials
     cc.k_diag += m.cell_k[1] / NC;
@@ -489,7 +511,8 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
     mmin = mi < mmin ? mi : mmin;
   }
   const double L = d_material(type(d_cell(n, 0))).L;
-  const auto out = phys::lsm_cell_forces<double, DIM>(xc, vc, cc, ba, bd, L, fc);
+  const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
+  const auto out = phys::lsm_cell_forces<T, DIM>(xc, vc, ct, T(ba), T(bd), T(L), fc);
   for (int c = 0; c < NC; c++) {
     d_cellf(8 * n + c, 0) = fc[c].x;
     d_cellf(8 * n + c, 1) = fc[c].y;
@@ -507,16 +530,15 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellGather<EVFLAG>,
+template <int EVFLAG, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellGather<EVFLAG, PREC>,
                                                                          const int &i) const
 {
-  double fx = 0.0, fy = 0.0, fz = 0.0;
+  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
+  phys::Sum3<T, PREC == PREC_KAHAN> fsum;
   for (int p = d_crow(i); p < d_crow(i + 1); p++) {
     const int e = d_centry(p);
-    fx += d_cellf(e, 0);
-    fy += d_cellf(e, 1);
-    fz += d_cellf(e, 2);
+    fsum.add(T(d_cellf(e, 0)), T(d_cellf(e, 1)), T(d_cellf(e, 2)));
     if (EVFLAG) {
       const int n = e / 8;
       if (eflag_atom_on) d_eatom(i) += d_celle(n) / nc;
@@ -524,9 +546,9 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
         for (int k = 0; k < 6; k++) d_vatom(i, k) += d_cellv(n, k) / nc;
     }
   }
-  f(i, 0) += fx;
-  f(i, 1) += fy;
-  f(i, 2) += fz;
+  f(i, 0) += fsum.x.value();
+  f(i, 1) += fsum.y.value();
+  f(i, 2) += fsum.z.value();
 }
 
 namespace LAMMPS_NS {

@@ -23,9 +23,9 @@ struct TagSPHLSMSpringCount {};
 struct TagSPHLSMSpringFill {};
 struct TagSPHLSMSpringSort {};
 struct TagSPHLSMSpringCosines {};
-template <int EVFLAG> struct TagSPHLSMSpringForce {};
-template <int DIM> struct TagSPHLSMCellForce {};
-template <int EVFLAG> struct TagSPHLSMCellGather {};
+template <int EVFLAG, int PREC> struct TagSPHLSMSpringForce {};
+template <int DIM, int PREC> struct TagSPHLSMCellForce {};
+template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
 
 /* ----------------------------------------------------------------------
    Paper model: the bond list is turned into per-atom rows (CSR) once per
@@ -52,12 +52,12 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringFill, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringSort, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCosines, const int &) const;
-  template <int EVFLAG>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG>, const int &, EV_FLOAT &) const;
-  template <int DIM>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM>, const int &, EV_FLOAT &) const;
-  template <int EVFLAG>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG>, const int &) const;
+  template <int EVFLAG, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
+  template <int DIM, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC>, const int &, EV_FLOAT &) const;
+  template <int EVFLAG, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
 
  protected:
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
@@ -114,6 +114,8 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   void upload_cells();
   void compute_paper_kk(EV_FLOAT &);
   void compute_cells_kk(EV_FLOAT &);
+  template <int PREC> void launch_paper(EV_FLOAT &);
+  template <int PREC> void launch_cells(EV_FLOAT &);
 };
 
 }    // namespace LAMMPS_NS

@@ -16,6 +16,10 @@ namespace SPHLSM_NS {
 /// calibrated per-cell model (springs per cell + volumetric term).
 enum LSMModel { LSM_NONE = 0, LSM_PAPER = 1, LSM_CELL = 2 };
 
+/// How forces are evaluated and summed per particle: double, float, or float
+/// with compensated summation (the seed's choice on the GPU).
+enum LSMPrecision { PREC_DOUBLE = 0, PREC_FLOAT = 1, PREC_KAHAN = 2 };
+
 /// Everything the lattice forces need to know about one atom type.
 struct LSMMaterial {
   int model;          ///< LSMModel

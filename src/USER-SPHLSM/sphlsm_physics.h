@@ -32,6 +32,35 @@ namespace phys {
     T x, y, z;
   };
 
+  /// A running sum in T, optionally compensated (Neumaier's variant of Kahan
+  /// summation): the seed accumulates its single-precision forces this way
+  /// (section III, its ref. [19]).  Exact in double when T is double and
+  /// COMPENSATED is false.
+  template <class T, bool COMPENSATED> struct Sum {
+    T s, c;
+    SPHLSM_INLINE Sum() : s(T(0)), c(T(0)) {}
+    SPHLSM_INLINE void add(T v)
+    {
+      if (COMPENSATED) {
+        const T t = s + v;
+        c += (fabs(s) >= fabs(v)) ? (s - t) + v : (v - t) + s;    // the part of v (or s) lost in t
+        s = t;
+      } else
+        s += v;
+    }
+    SPHLSM_INLINE T value() const { return COMPENSATED ? s + c : s; }
+  };
+
+  template <class T, bool COMPENSATED> struct Sum3 {
+    Sum<T, COMPENSATED> x, y, z;
+    SPHLSM_INLINE void add(T a, T b, T cc)
+    {
+      x.add(a);
+      y.add(b);
+      z.add(cc);
+    }
+  };
+
   /* ======================================================================
      Lattice spring model: global constants (seed section III-C)
   ====================================================================== */

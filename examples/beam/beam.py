@@ -1,0 +1,189 @@
+#!/usr/bin/env python3
+"""Cantilever of the SPH-LSM paper (section IV) against Timoshenko beam theory.
+
+    python3 beam.py [--N 4 6 ...] [--E 1e7 1e8] [--model cell paper] [--protocol auto|dynamic|relax]
+                    [--out DIR] [--mode plain|kk] [--tend 3]
+
+Protocols (in.beam):
+  dynamic  the seed's: end load ramped 0 -> 10 N over 2 s, held to tend = 3 s;
+           the tip deflection is the mean over the last 0.5 s.
+  relax    quasi-static: the full load at once and a viscous damper on every
+           particle, critical for the first bending mode; run until the tip
+           moves less than 1e-6 of its deflection per 1/20 of that mode's
+           period.  Same static answer, far fewer steps for fine lattices.
+  auto     dynamic up to 6 particles across, relax above.
+Writes DIR/summary.json (validation format), DIR/beam.json (all runs, tip
+histories) and, with --plots, DIR/beam_deflection.png and DIR/beam_history.png.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "python"))
+
+RHO, NU, P, LENGTH, H = 1000.0, 0.3, 10.0, 0.5, 0.1
+
+
+def timoshenko(P=P, E=1.0e7, nu=NU, length=LENGTH, h=H, kappa=5.0 / 6.0):
+    """End deflection of a cantilever with an end load: bending + shear."""
+    inertia = h ** 4 / 12.0
+    G = E / (2.0 * (1.0 + nu))
+    return P * length ** 3 / (3.0 * E * inertia) + P * length / (kappa * G * h * h)
+
+
+def first_mode(E, rho=RHO, length=LENGTH, h=H):
+    """Angular frequency of the first bending mode (Euler-Bernoulli)."""
+    return 1.875104 ** 2 * math.sqrt(E * h ** 4 / 12.0 / (rho * h * h * length ** 4))
+
+
+def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain"):
+    from lammps import lammps
+    omega = first_mode(E)
+    nparticles = N * N * (round(LENGTH * (N - 1) / H) + 1)
+    gamma = 2.0 * omega * RHO * LENGTH * H * H / nparticles if protocol == "relax" else 0.0
+    args = ["-nocite", "-log", "none", "-screen", "none", "-var", "N", str(N), "-var", "E", repr(E),
+            "-var", "model", model, "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
+            "-var", "gamma", repr(gamma)]
+    if mode == "kk":
+        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
+    lmp = lammps(cmdargs=args)
+    lmp.file(str(HERE / "in.beam"))
+    t0 = time.perf_counter()
+    steps, history, tip, converged = 0, [], None, None
+    chunk_time = 2 * math.pi / omega / 20.0
+    while True:
+        dt = lmp.extract_global("dt")
+        nchunk = max(1, int(chunk_time / dt))
+        lmp.command(f"run {nchunk} pre {'no' if steps else 'yes'} post no")    # in.beam ends after setup
+        steps += nchunk
+        t, d = lmp.get_thermo("time"), lmp.extract_variable("defl")
+        history.append((t, d))
+        if protocol == "dynamic":
+            if t >= tend:
+                late = [h[1] for h in history if h[0] >= tend - 0.5]
+                tip = sum(late) / len(late)
+                break
+        else:
+            if len(history) > 1 and abs(history[-1][1] - history[-2][1]) < 1e-6 * abs(d):
+                tip, converged = d, True
+                break
+            if t > 20 * 2 * math.pi / omega:
+                tip, converged = d, False
+                break
+    wall = time.perf_counter() - t0
+    natoms = lmp.get_natoms()
+    lmp.close()
+    return {"N": N, "E": E, "model": model, "protocol": protocol, "tip": tip, "steps": steps, "wall_s": wall,
+            "particles": natoms, "history": history, "converged": converged}
+
+
+def plots(runs, outdir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for (model, E), group in sorted(group_by(runs).items()):
+        ns = [r["N"] for r in group]
+        ax.plot(ns, [r["tip"] / timoshenko(E=E) for r in group], "o-", label=f"{model}, E = {E / 1e6:.0f} MPa")
+    ax.axhline(1.0, color="k", lw=1, ls="--", label="Timoshenko")
+    ax.set_xlabel("particles across the section")
+    ax.set_ylabel("tip deflection / Timoshenko")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.set_title("Cantilever 0.5 x 0.1 x 0.1 m, P = 10 N")
+    fig.tight_layout()
+    fig.savefig(outdir / "beam_deflection.png", dpi=120)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for r in runs:
+        if r["protocol"] == "dynamic":
+            t, d = zip(*r["history"])
+            ax.plot(t, [1e3 * x for x in d], label=f"{r['model']}, {r['E'] / 1e6:.0f} MPa, N = {r['N']}")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("tip deflection (mm)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(outdir / "beam_history.png", dpi=120)
+
+
+def group_by(runs):
+    groups = {}
+    for r in runs:
+        groups.setdefault((r["model"], r["E"]), []).append(r)
+    return groups
+
+
+def tolerance(model, N):
+    """The issue's bar for the calibrated model (3 % at >= 10 across, stated a
+    priori for every level); the paper claims good agreement: 10 %."""
+    return 0.03 if model == "cell" else 0.10
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--N", type=int, nargs="+", default=[4])
+    ap.add_argument("--E", type=float, nargs="+", default=[1.0e7])
+    ap.add_argument("--model", nargs="+", default=["cell"], choices=["cell", "paper"])
+    ap.add_argument("--protocol", default="auto", choices=["auto", "dynamic", "relax"])
+    ap.add_argument("--paper-max-N", type=int, default=None,
+                    help="skip the paper model above this resolution (its time step is ~5x smaller)")
+    ap.add_argument("--tend", type=float, default=3.0)
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--moduli", action="store_true", help="also measure E_eff and nu_eff of each model")
+    ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--out", default=None, help="folder for summary.json, beam.json and plots")
+    a = ap.parse_args(argv)
+
+    runs, metrics = [], []
+    for model in a.model:
+        for E in a.E:
+            for N in a.N:
+                if model == "paper" and a.paper_max_N and N > a.paper_max_N:
+                    continue
+                protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 else "relax")
+                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode)
+                r["reference"] = timoshenko(E=E)
+                r["error"] = r["tip"] / r["reference"] - 1.0
+                runs.append(r)
+                metrics.append({"name": f"tip_{model}_E{E / 1e6:.0f}MPa_n{N}", "value": r["tip"],
+                                "reference": r["reference"], "error": r["error"], "tolerance": tolerance(model, N),
+                                "pass": abs(r["error"]) <= tolerance(model, N)})
+                print(f"{model:>5} E={E:8.2e} N={N:3d} {protocol:>7}: tip {1e3 * r['tip']:8.4f} mm "
+                      f"(Timoshenko {1e3 * r['reference']:.4f}, {100 * r['error']:+6.1f} %), {r['particles']} particles, "
+                      f"{r['steps']} steps, {r['wall_s']:.1f} s", flush=True)
+        if a.moduli:
+            from sphlsm.elastic import measure
+            m = measure(E=1.0e7, nu=NU, dim=3, model=model, mode=a.mode)
+            metrics.append({"name": f"E_eff_{model}", "value": m["E_eff"], "reference": 1.0e7,
+                            "error": m["E_error"], "tolerance": 0.01, "pass": abs(m["E_error"]) <= 0.01})
+            metrics.append({"name": f"nu_eff_{model}", "value": m["nu_eff"], "reference": NU,
+                            "error": m["nu_eff"] / NU - 1.0, "tolerance": 0.01, "pass": abs(m["nu_eff"] / NU - 1) <= 0.01})
+
+    print(f"\n{'model':>5} {'E (MPa)':>7} {'N':>3} {'protocol':>8} {'particles':>9} {'steps':>8} {'tip (mm)':>9} "
+          f"{'Timoshenko':>10} {'error':>7} {'wall (s)':>8}")
+    for r in runs:
+        print(f"{r['model']:>5} {r['E'] / 1e6:7.0f} {r['N']:3d} {r['protocol']:>8} {r['particles']:9d} {r['steps']:8d} "
+              f"{1e3 * r['tip']:9.4f} {1e3 * r['reference']:10.4f} {100 * r['error']:6.1f}% {r['wall_s']:8.1f}")
+    for m in metrics:
+        if m["name"].startswith(("E_eff", "nu_eff")):
+            print(f"{m['name']}: {m['value']:.6g} (requested {m['reference']:.6g}, {100 * m['error']:+.2f} %)")
+    summary = {"case": "beam", "particles": max(r["particles"] for r in runs), "steps": sum(r["steps"] for r in runs),
+               "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
+               "notes": "Timoshenko with kappa = 5/6; protocols: see examples/beam/beam.py"}
+    if a.out:
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(summary, indent=2))
+        (out / "beam.json").write_text(json.dumps(runs, indent=1))
+        if a.plots:
+            plots(runs, out)
+    return summary, runs
+
+
+if __name__ == "__main__":
+    main()
