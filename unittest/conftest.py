@@ -41,3 +41,11 @@ def mode(request):
 def need_kokkos():
     if not kokkos_available():
         pytest.skip("LAMMPS or the plugin was built without KOKKOS")
+
+
+@pytest.fixture
+def need_kokkos_for():
+    def check(mode):
+        if mode == "kk" and not kokkos_available():
+            pytest.skip("LAMMPS or the plugin was built without KOKKOS")
+    return check

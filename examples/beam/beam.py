@@ -42,45 +42,47 @@ def first_mode(E, rho=RHO, length=LENGTH, h=H):
     return 1.875104 ** 2 * math.sqrt(E * h ** 4 / 12.0 / (rho * h * h * length ** 4))
 
 
-def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain"):
+def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0):
     from lammps import lammps
     omega = first_mode(E)
     nparticles = N * N * (round(LENGTH * (N - 1) / H) + 1)
     gamma = 2.0 * omega * RHO * LENGTH * H * H / nparticles if protocol == "relax" else 0.0
     args = ["-nocite", "-log", "none", "-screen", "none", "-var", "N", str(N), "-var", "E", repr(E),
             "-var", "model", model, "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
-            "-var", "gamma", repr(gamma)]
+            "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta)]
     if mode == "kk":
         args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
     lmp = lammps(cmdargs=args)
     lmp.file(str(HERE / "in.beam"))
     t0 = time.perf_counter()
-    steps, history, tip, converged = 0, [], None, None
+    steps, history, tip, converged, failure, energy_drift = 0, [], None, None, None, None
     chunk_time = 2 * math.pi / omega / 20.0
-    while True:
-        dt = lmp.extract_global("dt")
-        nchunk = max(1, int(chunk_time / dt))
-        lmp.command(f"run {nchunk} pre {'no' if steps else 'yes'} post no")    # in.beam ends after setup
+    while tip is None:
+        nchunk = max(1, int(chunk_time / lmp.extract_global("dt")))
+        try:
+            lmp.command(f"run {nchunk} pre {'no' if steps else 'yes'} post no")    # in.beam ends after setup
+        except Exception as exc:    # an unstable lattice loses its atoms: report it, do not hide it
+            failure = f"t = {history[-1][0] if history else 0.0:.4g} s: {str(exc).splitlines()[0]}"
+            break
         steps += nchunk
         t, d = lmp.get_thermo("time"), lmp.extract_variable("defl")
-        history.append((t, d))
-        if protocol == "dynamic":
-            if t >= tend:
-                late = [h[1] for h in history if h[0] >= tend - 0.5]
-                tip = sum(late) / len(late)
-                break
-        else:
-            if len(history) > 1 and abs(history[-1][1] - history[-2][1]) < 1e-6 * abs(d):
-                tip, converged = d, True
-                break
-            if t > 20 * 2 * math.pi / omega:
-                tip, converged = d, False
-                break
+        history.append((t, d, lmp.extract_variable("etot"), lmp.extract_variable("eel")))
+        if protocol == "dynamic" and t >= tend:
+            late = [h[1] for h in history if h[0] >= tend - 0.5]
+            tip = sum(late) / len(late)
+            hold = [h for h in history if h[0] >= 2.0]    # constant load: E = KE + E_el - P defl is conserved
+            if zeta == 0.0 and len(hold) > 1:
+                energy_drift = max(abs(h[2] - hold[0][2]) for h in hold) / max(h[3] for h in hold)
+        elif protocol == "relax" and len(history) > 1 and abs(history[-1][1] - history[-2][1]) < 1e-6 * abs(d):
+            tip, converged = d, True
+        elif protocol == "relax" and t > 20 * 2 * math.pi / omega:
+            tip, converged = d, False
     wall = time.perf_counter() - t0
     natoms = lmp.get_natoms()
     lmp.close()
     return {"N": N, "E": E, "model": model, "protocol": protocol, "tip": tip, "steps": steps, "wall_s": wall,
-            "particles": natoms, "history": history, "converged": converged}
+            "particles": natoms, "history": history, "converged": converged, "failure": failure, "zeta": zeta,
+            "energy_drift": energy_drift}
 
 
 def plots(runs, outdir):
@@ -89,8 +91,9 @@ def plots(runs, outdir):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
     for (model, E), group in sorted(group_by(runs).items()):
-        ns = [r["N"] for r in group]
-        ax.plot(ns, [r["tip"] / timoshenko(E=E) for r in group], "o-", label=f"{model}, E = {E / 1e6:.0f} MPa")
+        ok = [r for r in group if r["tip"] is not None]
+        ax.plot([r["N"] for r in ok], [r["tip"] / timoshenko(E=E) for r in ok], "o-",
+                label=f"{model}, E = {E / 1e6:.0f} MPa")
     ax.axhline(1.0, color="k", lw=1, ls="--", label="Timoshenko")
     ax.set_xlabel("particles across the section")
     ax.set_ylabel("tip deflection / Timoshenko")
@@ -101,8 +104,8 @@ def plots(runs, outdir):
     fig.savefig(outdir / "beam_deflection.png", dpi=120)
     fig, ax = plt.subplots(figsize=(6, 4))
     for r in runs:
-        if r["protocol"] == "dynamic":
-            t, d = zip(*r["history"])
+        if r["protocol"] == "dynamic" and r["history"]:
+            t, d = [h[0] for h in r["history"]], [h[1] for h in r["history"]]
             ax.plot(t, [1e3 * x for x in d], label=f"{r['model']}, {r['E'] / 1e6:.0f} MPa, N = {r['N']}")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("tip deflection (mm)")
@@ -130,12 +133,17 @@ def main(argv=None):
     ap.add_argument("--E", type=float, nargs="+", default=[1.0e7])
     ap.add_argument("--model", nargs="+", default=["cell"], choices=["cell", "paper"])
     ap.add_argument("--protocol", default="auto", choices=["auto", "dynamic", "relax"])
+    ap.add_argument("--zeta", type=float, default=0.0, help="damping ratio of one connection, cell model")
+    ap.add_argument("--paper-zeta", type=float, default=0.05,
+                    help="damping ratio of one connection, paper model (undamped it has growing modes)")
     ap.add_argument("--paper-max-N", type=int, default=None,
                     help="skip the paper model above this resolution (its time step is ~5x smaller)")
     ap.add_argument("--tend", type=float, default=3.0)
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--moduli", action="store_true", help="also measure E_eff and nu_eff of each model")
     ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--stability", action="store_true",
+                    help="also run both models undamped (N = 4, E = 10 MPa, the seed's protocol): energy and survival")
     ap.add_argument("--out", default=None, help="folder for summary.json, beam.json and plots")
     a = ap.parse_args(argv)
 
@@ -146,16 +154,18 @@ def main(argv=None):
                 if model == "paper" and a.paper_max_N and N > a.paper_max_N:
                     continue
                 protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 else "relax")
-                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode)
+                zeta = a.paper_zeta if model == "paper" else a.zeta
+                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta)
                 r["reference"] = timoshenko(E=E)
-                r["error"] = r["tip"] / r["reference"] - 1.0
+                r["error"] = r["tip"] / r["reference"] - 1.0 if r["tip"] is not None else None
                 runs.append(r)
                 metrics.append({"name": f"tip_{model}_E{E / 1e6:.0f}MPa_n{N}", "value": r["tip"],
                                 "reference": r["reference"], "error": r["error"], "tolerance": tolerance(model, N),
-                                "pass": abs(r["error"]) <= tolerance(model, N)})
-                print(f"{model:>5} E={E:8.2e} N={N:3d} {protocol:>7}: tip {1e3 * r['tip']:8.4f} mm "
-                      f"(Timoshenko {1e3 * r['reference']:.4f}, {100 * r['error']:+6.1f} %), {r['particles']} particles, "
-                      f"{r['steps']} steps, {r['wall_s']:.1f} s", flush=True)
+                                "pass": r["error"] is not None and abs(r["error"]) <= tolerance(model, N)})
+                print(f"{model:>5} E={E:8.2e} N={N:3d} {protocol:>7} zeta {zeta}: " +
+                      (f"FAILED at {r['failure']}" if r["failure"] else
+                       f"tip {1e3 * r['tip']:8.4f} mm (Timoshenko {1e3 * r['reference']:.4f}, {100 * r['error']:+6.1f} %)")
+                      + f", {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s", flush=True)
         if a.moduli:
             from sphlsm.elastic import measure
             m = measure(E=1.0e7, nu=NU, dim=3, model=model, mode=a.mode)
@@ -164,17 +174,32 @@ def main(argv=None):
             metrics.append({"name": f"nu_eff_{model}", "value": m["nu_eff"], "reference": NU,
                             "error": m["nu_eff"] / NU - 1.0, "tolerance": 0.01, "pass": abs(m["nu_eff"] / NU - 1) <= 0.01})
 
+    if a.stability:
+        for model in a.model:
+            r = run_beam(4, 1.0e7, model=model, protocol="dynamic", tend=a.tend, mode=a.mode, zeta=0.0)
+            reached = r["history"][-1][0] if r["history"] else 0.0
+            metrics.append({"name": f"undamped_survival_{model}_s", "value": reached, "reference": a.tend,
+                            "error": reached / a.tend - 1.0, "tolerance": 0.0, "pass": r["failure"] is None})
+            if r["energy_drift"] is not None:
+                metrics.append({"name": f"undamped_energy_drift_{model}", "value": r["energy_drift"], "reference": 0.0,
+                                "error": r["energy_drift"], "tolerance": 1e-3, "pass": r["energy_drift"] <= 1e-3})
+            print(f"{model} undamped, N = 4: " + (f"unstable, lost atoms at {r['failure']}" if r["failure"] else
+                  f"stable to t = {reached:.3g} s, energy drift over the hold phase {r['energy_drift']:.2e} of the elastic energy"))
+
     print(f"\n{'model':>5} {'E (MPa)':>7} {'N':>3} {'protocol':>8} {'particles':>9} {'steps':>8} {'tip (mm)':>9} "
           f"{'Timoshenko':>10} {'error':>7} {'wall (s)':>8}")
     for r in runs:
+        tip = f"{1e3 * r['tip']:9.4f}" if r["tip"] is not None else f"{'unstable':>9}"
+        err = f"{100 * r['error']:6.1f}%" if r["error"] is not None else f"{'-':>7}"
         print(f"{r['model']:>5} {r['E'] / 1e6:7.0f} {r['N']:3d} {r['protocol']:>8} {r['particles']:9d} {r['steps']:8d} "
-              f"{1e3 * r['tip']:9.4f} {1e3 * r['reference']:10.4f} {100 * r['error']:6.1f}% {r['wall_s']:8.1f}")
+              f"{tip} {1e3 * r['reference']:10.4f} {err} {r['wall_s']:8.1f}")
     for m in metrics:
         if m["name"].startswith(("E_eff", "nu_eff")):
             print(f"{m['name']}: {m['value']:.6g} (requested {m['reference']:.6g}, {100 * m['error']:+.2f} %)")
     summary = {"case": "beam", "particles": max(r["particles"] for r in runs), "steps": sum(r["steps"] for r in runs),
                "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
-               "notes": "Timoshenko with kappa = 5/6; protocols: see examples/beam/beam.py"}
+               "notes": "Timoshenko with kappa = 5/6; protocols: see examples/beam/beam.py",
+               "failures": [f"{r['model']} E={r['E']:.0e} N={r['N']}: {r['failure']}" for r in runs if r["failure"]]}
     if a.out:
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)

@@ -60,7 +60,7 @@ static inline void add_force(double **f, phys::Sum3<T, COMPENSATED> *sum, int i,
 /* ---------------------------------------------------------------------- */
 
 BondSPHLSMSpring::BondSPHLSMSpring(LAMMPS *_lmp) :
-    Bond(_lmp), r0(nullptr), weight(nullptr), any_paper(0), any_cell(0), any_correction(0), damping(0),
+    Bond(_lmp), r0(nullptr), weight(nullptr), any_paper(0), any_cell(0), any_correction(0), any_volume(0), damping(0),
     precision(PREC_DOUBLE), check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
     cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1)
 {
@@ -304,8 +304,12 @@ template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
     }
     const double L = mat[type[corner[0]]].L;
     const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
-    const auto out = cell_dim == 3 ? phys::lsm_cell_forces<T, 3>(xc, vc, ct, T(ba), T(bd), T(L), fc)
-                                   : phys::lsm_cell_forces<T, 2>(xc, vc, ct, T(ba), T(bd), T(L), fc);
+    // the volumetric term costs nothing where no material has one (nu = 1/4)
+    const auto out = cell_dim == 3
+        ? (any_volume ? phys::lsm_cell_forces<T, 3, true>(xc, vc, ct, T(ba), T(bd), T(L), fc)
+                      : phys::lsm_cell_forces<T, 3, false>(xc, vc, ct, T(ba), T(bd), T(L), fc))
+        : (any_volume ? phys::lsm_cell_forces<T, 2, true>(xc, vc, ct, T(ba), T(bd), T(L), fc)
+                      : phys::lsm_cell_forces<T, 2, false>(xc, vc, ct, T(ba), T(bd), T(L), fc));
     for (int c = 0; c < cell_nc; c++) add_force(f, sum, corner[c], fc[c].x, fc[c].y, fc[c].z);
     if (evflag) {
       // a cell is computed once, by the rank owning corner 0 (local)
@@ -430,8 +434,9 @@ void BondSPHLSMSpring::set_material(int itype, const LSMMaterial &m)
 {
   if ((int) material.size() < atom->ntypes + 1) material.resize(atom->ntypes + 1, LSMMaterial{});
   material[itype] = m;
-  any_paper = any_cell = any_correction = damping = 0;
+  any_paper = any_cell = any_correction = damping = any_volume = 0;
   for (const auto &mt : material) {
+    if (mt.model == LSM_CELL && mt.cell_k[2] != 0.0) any_volume = 1;
     if (mt.model == LSM_PAPER) any_paper = 1;
     if (mt.model == LSM_PAPER && mt.correction) any_correction = 1;
     if (mt.model == LSM_CELL) any_cell = 1;

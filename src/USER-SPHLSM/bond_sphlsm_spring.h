@@ -54,7 +54,7 @@ class BondSPHLSMSpring : public Bond {
   double *r0;            // rest length per bond type
   double *weight;        // stiffness weight per bond type (paper model)
   std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
-  int any_paper, any_cell, any_correction, damping;
+  int any_paper, any_cell, any_correction, any_volume, damping;
   int precision;         // SPHLSM_NS::LSMPrecision
   int check_pending;     // 1: verify materials (and rebuild tables) at the next compute()
 

@@ -468,10 +468,8 @@ template <int PREC>
 void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
 {
   EV_FLOAT evc;
-  if (cell_dim == 3)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<3, PREC>>(0, ncell), *this, evc);
-  else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<2, PREC>>(0, ncell), *this, evc);
+  if (cell_dim == 3) launch_cell_force<3, PREC>(evc);
+  else launch_cell_force<2, PREC>(evc);
   if (eflag_global) ev.evdwl += evc.evdwl;
   if (vflag_global)
     for (int k = 0; k < 6; k++) ev.v[k] += evc.v[k];
@@ -482,13 +480,24 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncell_atoms), *this);
 }
 
+// the volumetric term costs nothing where no material has one (nu = 1/4)
+template <class DeviceType>
+template <int DIM, int PREC>
+void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_force(EV_FLOAT &evc)
+{
+  if (any_volume)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, true>>(0, ncell), *this, evc);
+  else
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, false>>(0, ncell), *this, evc);
+}
+
 /* ----------------------------------------------------------------------
    one cell: corner forces to the buffer, energy and virial reduced
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int DIM, int PREC>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM, PREC>,
+template <int DIM, int PREC, bool VOL>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM, PREC, VOL>,
                                                                          const int &n, EV_FLOAT &ev) const
 {
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
@@ -512,7 +521,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   }
   const double L = d_material(type(d_cell(n, 0))).L;
   const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
-  const auto out = phys::lsm_cell_forces<T, DIM>(xc, vc, ct, T(ba), T(bd), T(L), fc);
+  const auto out = phys::lsm_cell_forces<T, DIM, VOL>(xc, vc, ct, T(ba), T(bd), T(L), fc);
   for (int c = 0; c < NC; c++) {
     d_cellf(8 * n + c, 0) = fc[c].x;
     d_cellf(8 * n + c, 1) = fc[c].y;

@@ -24,7 +24,7 @@ struct TagSPHLSMSpringFill {};
 struct TagSPHLSMSpringSort {};
 struct TagSPHLSMSpringCosines {};
 template <int EVFLAG, int PREC> struct TagSPHLSMSpringForce {};
-template <int DIM, int PREC> struct TagSPHLSMCellForce {};
+template <int DIM, int PREC, bool VOL> struct TagSPHLSMCellForce {};
 template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
 
 /* ----------------------------------------------------------------------
@@ -54,8 +54,8 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCosines, const int &) const;
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
-  template <int DIM, int PREC>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC>, const int &, EV_FLOAT &) const;
+  template <int DIM, int PREC, bool VOL>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL>, const int &, EV_FLOAT &) const;
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
 
@@ -116,6 +116,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   void compute_cells_kk(EV_FLOAT &);
   template <int PREC> void launch_paper(EV_FLOAT &);
   template <int PREC> void launch_cells(EV_FLOAT &);
+  template <int DIM, int PREC> void launch_cell_force(EV_FLOAT &);
 };
 
 }    // namespace LAMMPS_NS

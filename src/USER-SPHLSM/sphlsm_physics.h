@@ -195,40 +195,49 @@ namespace phys {
 
   /// Forces on the 2^DIM corners of one cell (positions x, velocities v),
   /// rest lengths L and sqrt(2) L, damping b_axial, b_diag on the relative
-  /// normal velocity of each spring.
-  template <class T, int DIM>
+  /// normal velocity of each spring.  VOL = false drops the volumetric term
+  /// (K_v = 0, nu = 1/4) at compile time.
+  template <class T, int DIM, bool VOL = true>
   SPHLSM_INLINE CellOut<T> lsm_cell_forces(const Vec3<T> *x, const Vec3<T> *v, const CellConstants<T> &c,
                                            T b_axial, T b_diag, T L, Vec3<T> *f)
   {
     constexpr int NC = 1 << DIM;
+    constexpr int NP = NC * (NC - 1) / 2;     // corner pairs
     constexpr T SHARE = T(1 << (DIM - 1));    // cells around an interior axial edge
     CellOut<T> out = {T(0), {T(0), T(0), T(0), T(0), T(0), T(0)}};
     for (int a = 0; a < NC; a++) f[a] = {T(0), T(0), T(0)};
 
-    // volumetric strain of the cell from its axial edges
+    // pass 1: lengths of the springs (corner pairs one or two bits apart) and,
+    // from the axial ones, the volumetric strain of the cell
+    T rr[NP];
     T theta = T(0);
-    for (int a = 0; a < NC; a++)
-      for (int bit = 1; bit < NC; bit <<= 1)
-        if (!(a & bit)) {
-          const int b = a | bit;
-          const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
-          theta += sqrt(dx * dx + dy * dy + dz * dz) - L;
-        }
-    theta /= SHARE * L;
-    T lpow = L;
-    for (int d = 1; d < DIM; d++) lpow *= L;
-    out.energy = T(0.5) * c.k_vol * lpow * theta * theta;
-    const T fvol = c.k_vol * lpow * theta / (SHARE * L);    // tension along every axial edge
+    for (int a = 0, p = 0; a < NC; a++)
+      for (int b = a + 1; b < NC; b++, p++) {
+        const int diff = a ^ b;
+        const int nbits = (diff & 1) + ((diff >> 1) & 1) + ((diff >> 2) & 1);
+        if (nbits > 2) continue;
+        const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
+        rr[p] = sqrt(dx * dx + dy * dy + dz * dz);
+        if (VOL && nbits == 1) theta += rr[p] - L;
+      }
+    T fvol = T(0);    // tension along every axial edge
+    if (VOL) {
+      theta /= SHARE * L;
+      T lpow = L;
+      for (int d = 1; d < DIM; d++) lpow *= L;
+      out.energy = T(0.5) * c.k_vol * lpow * theta * theta;
+      fvol = c.k_vol * lpow * theta / (SHARE * L);
+    }
 
-    // springs: axial edges (one bit apart) and face diagonals (two bits apart)
-    for (int a = 0; a < NC; a++)
-      for (int b = a + 1; b < NC; b++) {
+    // pass 2: spring, damping and volumetric forces along each spring
+    for (int a = 0, p = 0; a < NC; a++)
+      for (int b = a + 1; b < NC; b++, p++) {
         const int diff = a ^ b;
         const int nbits = (diff & 1) + ((diff >> 1) & 1) + ((diff >> 2) & 1);
         if (nbits > 2) continue;
         const bool axial = nbits == 1;
         const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
-        const T r = sqrt(dx * dx + dy * dy + dz * dz);
+        const T r = rr[p];
         const T rinv = r > T(0) ? T(1) / r : T(0);
         const T nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
         const T dl = r - (axial ? L : T(M_SQRT2) * L);

@@ -89,6 +89,101 @@ int main()
   close("dt squared", lsm_dt_squared(2.0, 2.0, Vec3<double>{1.0, 4.0, 2.0}), 0.25);
   close("dt squared unequal", lsm_dt_squared(1.0, 3.0, Vec3<double>{6.0, 1.0, 2.0}), 0.75 / 6.0);
 
+  // cell model: Lame-consistent constants
+  const auto cellk = lsm_cell_constants(1.0e7, 0.3, 0.01, 3);
+  close("cell k_axial", cellk.k_axial, 1.0e7 / 2.6 * 0.01 / 4, 1e-14);
+  close("cell k_diag", cellk.k_diag, 1.0e7 / 2.6 * 0.01 / 2, 1e-14);
+  close("cell K_v", cellk.k_vol, 1.0e7 * 0.2 / (2 * 1.3 * 0.4), 1e-14);
+  close("cell K_v at nu = 1/4", lsm_cell_constants(1.0, 0.25, 1.0, 3).k_vol, 0.0, 0.0);
+  const auto c2 = lsm_cell_constants(1.0e7, 0.45, 0.01, 2);
+  close("square k", c2.k_axial + c2.k_diag, 2.0 * 1.0e7 / 2.9, 1e-14);
+
+  // a cube dilated by (1 + e): closed form per corner and axis
+  {
+    const double L = 0.01, e = 1e-3;
+    Vec3<double> xc[8], vc[8], fc[8];
+    for (int c = 0; c < 8; c++) {
+      xc[c] = {(c & 1) * L * (1 + e), ((c >> 1) & 1) * L * (1 + e), ((c >> 2) & 1) * L * (1 + e)};
+      vc[c] = {0.0, 0.0, 0.0};
+    }
+    const auto out = lsm_cell_forces<double, 3>(xc, vc, cellk, 0.0, 0.0, L, fc);
+    const double theta = 3 * e;
+    const double per_axis = cellk.k_axial * L * e + cellk.k_vol * L * L * theta / 4 + 2 * cellk.k_diag * L * e;
+    close("dilated cube f0x", fc[0].x, per_axis, 1e-9);
+    close("dilated cube f7z", fc[7].z, -per_axis, 1e-9);
+    const double energy = 12 * 0.5 * cellk.k_axial * std::pow(L * e, 2) + 12 * 0.5 * cellk.k_diag * std::pow(std::sqrt(2.0) * L * e, 2)
+        + 0.5 * cellk.k_vol * L * L * L * theta * theta;
+    close("dilated cube energy", out.energy, energy, 1e-9);
+  }
+
+  // the cell forces are minus the gradient of its energy (central differences)
+  for (int dim = 2; dim <= 3; dim++) {
+    const double L = 0.01, h = 1e-9;
+    const int nc = 1 << dim;
+    Vec3<double> xc[8], vc[8], fc[8], tmp[8];
+    for (int c = 0; c < nc; c++) {
+      xc[c] = {(c & 1) * L + 1e-4 * std::sin(3.0 * c + 1), ((c >> 1) & 1) * L + 1e-4 * std::cos(2.0 * c),
+               dim == 3 ? ((c >> 2) & 1) * L + 1e-4 * std::sin(5.0 * c) : 0.0};
+      vc[c] = {0.0, 0.0, 0.0};
+    }
+    const auto k = lsm_cell_constants(1.0e7, 0.45, L, dim);
+    auto energy = [&](Vec3<double> *x) {
+      return dim == 3 ? lsm_cell_forces<double, 3>(x, vc, k, 0.0, 0.0, L, tmp).energy
+                      : lsm_cell_forces<double, 2>(x, vc, k, 0.0, 0.0, L, tmp).energy;
+    };
+    if (dim == 3) lsm_cell_forces<double, 3>(xc, vc, k, 0.0, 0.0, L, fc);
+    else lsm_cell_forces<double, 2>(xc, vc, k, 0.0, 0.0, L, fc);
+    double maxf = 0.0, maxerr = 0.0, sumx = 0.0;
+    for (int c = 0; c < nc; c++) {
+      double *comp[3] = {&xc[c].x, &xc[c].y, &xc[c].z};
+      const double fcomp[3] = {fc[c].x, fc[c].y, fc[c].z};
+      for (int d = 0; d < dim; d++) {
+        const double x0 = *comp[d];
+        *comp[d] = x0 + h;
+        const double ep = energy(xc);
+        *comp[d] = x0 - h;
+        const double em = energy(xc);
+        *comp[d] = x0;
+        maxerr = std::fmax(maxerr, std::fabs(-(ep - em) / (2 * h) - fcomp[d]));
+        maxf = std::fmax(maxf, std::fabs(fcomp[d]));
+      }
+      sumx += fc[c].x;
+    }
+    close(dim == 3 ? "cube force = -grad E" : "square force = -grad E", maxerr / maxf, 0.0, 1e-5);
+    close(dim == 3 ? "cube net force" : "square net force", sumx / maxf, 0.0, 1e-13);
+  }
+
+  // VOL = false is the same cell with K_v = 0
+  {
+    const double L = 0.01;
+    Vec3<double> xc[8], vc[8], fa[8], fb[8];
+    for (int c = 0; c < 8; c++) {
+      xc[c] = {(c & 1) * L + 2e-5 * c, ((c >> 1) & 1) * L, ((c >> 2) & 1) * L - 1e-5 * c};
+      vc[c] = {0.01 * c, 0.0, -0.02};
+    }
+    const CellConstants<double> k0 = {3.0, 2.0, 0.0};
+    const auto oa = lsm_cell_forces<double, 3, true>(xc, vc, k0, 0.5, 0.25, L, fa);
+    const auto ob = lsm_cell_forces<double, 3, false>(xc, vc, k0, 0.5, 0.25, L, fb);
+    close("VOL off energy", ob.energy, oa.energy, 1e-15);
+    close("VOL off force", fb[5].y, fa[5].y, 1e-15);
+  }
+
+  // compensated summation keeps what plain float summation loses
+  {
+    Sum<float, false> plain;
+    Sum<float, true> comp;
+    plain.add(1.0e8f);
+    comp.add(1.0e8f);
+    for (int n = 0; n < 1000; n++) {
+      plain.add(1.0f);
+      comp.add(1.0f);
+    }
+    plain.add(-1.0e8f);
+    comp.add(-1.0e8f);
+    close("float sum loses the ones", plain.value(), 0.0, 0.0);
+    close("kahan sum keeps them", comp.value(), 1000.0, 0.0);
+  }
+
   // float instantiation compiles and agrees to float precision
   close("float k_global", lsm_k_global(1.0f, Vec3<float>{5.0f, 1.0f, 1.0f}).y, 0.6, 1e-6);
 
