@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """LSM force throughput against LAMMPS' own bond_style harmonic on the same
-Cubic-II lattice (two bond types, r0 = L and sqrt(2) L), in the same process.
+Cubic-II lattice (two bond types, r0 = L and sqrt(2) L), in the same process,
+for both elastic models, and the cost of the volumetric term (cell model,
+nu = 0.3 against nu = 1/4, where it is compiled out) and of the precision
+modes.
 
     python3 lsm_throughput.py [--n 21] [--steps 200] [--reps 3] [--out DIR] [--quick]
 
@@ -38,12 +41,16 @@ def worker(n, steps, reps, kk, logdir):
 
     L, k = 0.01, 1.0e5
     styles = {
-        "ours": dict(bond_style="sphlsm/spring", solid=True),
-        "peer": dict(bond_style="harmonic", solid=False,
-                     bond_coeffs=[f"bond_coeff 1 {k} {L}", f"bond_coeff 2 {k} {2 ** 0.5 * L}"]),
+        "paper": dict(model="paper"),
+        "cell": dict(model="cell"),
+        "cell_novol": dict(model="cell", materials=["material * E 1.0e7 nu 0.25 rho 1000"]),
+        "cell_float": dict(model="cell", bond_style="sphlsm/spring precision float"),
+        "cell_kahan": dict(model="cell", bond_style="sphlsm/spring precision kahan"),
+        "harmonic": dict(bond_style="harmonic", solid=False,
+                         bond_coeffs=[f"bond_coeff 1 {k} {L}", f"bond_coeff 2 {k} {2 ** 0.5 * L}"]),
     }
     args = ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"] if kk else [])
-    out = {"ours": [], "peer": []}
+    out = {name: [] for name in styles}
     nbonds = 0
     for rep in range(reps):
         for name, kw in styles.items():
@@ -91,7 +98,7 @@ def main():
     a = ap.parse_args()
     if a.worker:
         rates, nbonds = worker(a.n, a.steps, a.reps, a.kk, a.logdir)
-        if rates["ours"]:
+        if rates["harmonic"]:
             print(json.dumps({"rates": rates, "nbonds": nbonds}))
         return 0
     if a.quick:
@@ -100,12 +107,18 @@ def main():
     mpi, _ = variant("mpi", a.n, a.steps, a.reps, ranks=2)
     kk, _ = variant("kk", a.n, a.steps, a.reps, kk=True)
     unit = "connections/s"
-    metrics = [
-        {"name": "plain_1rank_vs_harmonic", "ours": plain["ours"], "peer": plain["peer"], "unit": unit},
-        {"name": "plain_2ranks_vs_harmonic", "ours": mpi["ours"], "peer": mpi["peer"], "unit": unit},
-        {"name": "kk_2threads_vs_harmonic_kk", "ours": kk["ours"], "peer": kk["peer"], "unit": unit},
-        {"name": "kk_2threads_vs_plain_2ranks", "ours": kk["ours"], "peer": mpi["ours"], "unit": unit},
-    ]
+    metrics = []
+    for label, r in (("plain_1rank", plain), ("plain_2ranks", mpi), ("kk_2threads", kk)):
+        peer = "harmonic_kk" if label.startswith("kk") else "harmonic"
+        for model in ("cell", "paper"):
+            metrics.append({"name": f"{model}_{label}_vs_{peer}", "ours": r[model], "peer": r["harmonic"], "unit": unit})
+        # costs as ratios against the default cell model in the same process
+        metrics.append({"name": f"cell_volumetric_term_{label}", "ours": r["cell"], "peer": r["cell_novol"], "unit": unit})
+        for prec in ("float", "kahan"):
+            metrics.append({"name": f"cell_{prec}_vs_double_{label}", "ours": r[f"cell_{prec}"], "peer": r["cell"],
+                            "unit": unit})
+    for model in ("cell", "paper"):
+        metrics.append({"name": f"{model}_kk_2threads_vs_plain_2ranks", "ours": kk[model], "peer": mpi[model], "unit": unit})
     for m in metrics:
         m["ratio"] = m["ours"] / m["peer"]
     result = {"bench": "lsm_throughput", "machine": f"{platform.node()} {platform.processor() or platform.machine()} "

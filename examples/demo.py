@@ -1,24 +1,28 @@
 #!/usr/bin/env python3
 """tools/devenv demo: the main job of SPH-LSM as it stands.
 
-For now: the seed's cantilever (section IV) on its coarsest lattice, run to
-t = 3 s, its end deflection printed against Timoshenko beam theory.  The beam
-issue turns this into the full table, later issues into the whale scene.
+The seed's cantilever (section IV), 0.5 x 0.1 x 0.1 m, P = 10 N, nu = 0.3:
+live, both elastic models and both Young's moduli on the coarsest lattice
+(4 particles across, quasi-static protocol, about a minute); then the full
+table of `tools/devenv validate beam` (all resolutions, both protocols) as
+stored in doc/beam.md, with its plots in doc/img/.  Later issues turn this
+into the whale scene.
 """
 
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "cantilever"))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "examples/beam"))
 
-import cantilever  # noqa: E402
+import beam  # noqa: E402
 
 if __name__ == "__main__":
-    print("SPH-LSM demo: cantilever of the seed paper, lattice spring model as published "
-          "(Eqs. 8-16, lambda = 1), E = 10 MPa, nu = 0.3, P = 10 N")
-    sys.argv = [sys.argv[0], "--N", "4", "--E", "1e7"] + sys.argv[1:]
-    summary = cantilever.main()
-    m = summary["metrics"][0]
-    print(f"\nend deflection {1e3 * m['value']:.3f} mm, Timoshenko {1e3 * m['reference']:.3f} mm "
-          f"({100 * m['error']:+.1f} %) in {summary['wall_s']:.0f} s; the published model, read literally, "
-          "is too stiff: see doc/sphlsm_model.rst")
+    print("SPH-LSM demo: the seed's cantilever against Timoshenko beam theory (kappa = 5/6)\n")
+    print("live, 4 particles across, quasi-static protocol:")
+    beam.main(["--N", "4", "--E", "1e7", "1e8", "--model", "cell", "paper", "--protocol", "relax"]
+              + sys.argv[1:])
+    table = ROOT / "doc/beam.md"
+    if table.exists():
+        print(f"\nfull table, stored from `tools/devenv validate beam` ({table.relative_to(ROOT)}):\n")
+        print(table.read_text())

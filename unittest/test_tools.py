@@ -40,7 +40,10 @@ def test_bench_quick(tmp_path):
     assert proc.returncode == 0, proc.stderr
     b = json.loads((tmp_path / "bench.json").read_text())
     assert b["bench"] == "lsm_throughput" and b["machine"]
-    assert len(b["metrics"]) == 4
+    names = {m["name"] for m in b["metrics"]}
+    assert {"cell_plain_1rank_vs_harmonic", "paper_plain_2ranks_vs_harmonic", "cell_kk_2threads_vs_harmonic_kk",
+            "cell_volumetric_term_plain_1rank", "cell_kahan_vs_double_kk_2threads",
+            "cell_kk_2threads_vs_plain_2ranks"} <= names
     for m in b["metrics"]:
         assert set(m) == {"name", "ours", "peer", "unit", "ratio"}
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == m["ours"] / m["peer"]

@@ -265,6 +265,146 @@ namespace phys {
     return T(2) * c.k_axial + T(2) * fabs(c.k_vol) / T(3);
   }
 
+
+  /* ======================================================================
+     Weakly-compressible SPH (seed section II, as in DualSPHysics)
+  ====================================================================== */
+
+  enum SPHKernel { KERNEL_WENDLAND = 0, KERNEL_CUBIC = 1 };
+
+  template <class T> struct KernelOut {
+    T w;      ///< W(r, h)
+    T fac;    ///< (dW/dr)/r, so that grad_a W_ab = fac * (x_a - x_b)
+  };
+
+  /// Smoothing kernel with support 2h.  Wendland C2 ("quintic", Wendland 1995):
+  /// W = a (1 - q/2)^4 (2q + 1), a = 7/(4 pi h^2) in 2-D, 21/(16 pi h^3) in 3-D;
+  /// cubic spline (Monaghan & Lattanzio 1985): a = 10/(7 pi h^2), 1/(pi h^3).
+  template <class T> SPHLSM_INLINE KernelOut<T> sph_kernel(int kernel, int dim, T r, T h)
+  {
+    const T q = r / h;
+    if (q >= T(2)) return {T(0), T(0)};
+    const T hd = dim == 3 ? h * h * h : h * h;
+    if (kernel == KERNEL_WENDLAND) {
+      const T a = (dim == 3 ? T(21.0 / (16.0 * M_PI)) : T(7.0 / (4.0 * M_PI))) / hd;
+      const T u = T(1) - T(0.5) * q, u3 = u * u * u;
+      // dW/dr = -5 a q u^3 / h, so (dW/dr)/r = -5 a u^3 / h^2
+      return {a * u3 * u * (T(2) * q + T(1)), T(-5) * a * u3 / (h * h)};
+    }
+    const T a = (dim == 3 ? T(1.0 / M_PI) : T(10.0 / (7.0 * M_PI))) / hd;
+    if (q < T(1)) return {a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), a * (T(-3) + T(2.25) * q) / (h * h)};
+    const T u = T(2) - q;
+    return {a * T(0.25) * u * u * u, r > T(0) ? a * T(-0.75) * u * u / (h * r) : T(0)};
+  }
+
+  /// Tait equation of state, Eq. 4: P = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.
+  template <class T> SPHLSM_INLINE T tait_pressure(T rho, T rho0, T c0, T gamma)
+  {
+    return c0 * c0 * rho0 / gamma * (pow(rho / rho0, gamma) - T(1));
+  }
+
+  /// Speed of sound of the Tait fluid at density rho: c0 (rho/rho0)^((gamma-1)/2).
+  template <class T> SPHLSM_INLINE T tait_sound_speed(T rho, T rho0, T c0, T gamma)
+  {
+    return c0 * pow(rho / rho0, T(0.5) * (gamma - T(1)));
+  }
+
+  enum SPHViscosity { VISC_NONE = 0, VISC_LAMINAR = 1, VISC_ARTIFICIAL = 2 };
+  enum SPHDiffusion { DIFF_NONE = 0, DIFF_MOLTENI = 1 };
+
+  template <class T> struct FluidParams {
+    int kernel, dim, viscosity, diffusion;
+    T h, nu0;       ///< smoothing length; kinematic viscosity (laminar)
+    T alpha;        ///< artificial viscosity coefficient (Monaghan)
+    T delta;        ///< delta-SPH coefficient (Molteni & Colagrossi)
+    T eta2;         ///< 0.01 h^2, keeps 1/r^2 finite
+  };
+
+  template <class T> struct FluidParticle {
+    T rho, p, cs, mass, vx, vy, vz;
+  };
+
+  template <class T> struct FluidPairOut {
+    T fx, fy, fz;       ///< force on a (mass times acceleration), minus on b
+    T drho_a, drho_b;   ///< density rates of a and b (continuity + diffusion)
+    T w;                ///< kernel value, for XSPH
+    T visc_rate;        ///< |h v_ab.r_ab/(r^2 + eta^2)| for the time step of Eq. 24
+  };
+
+  /// Everything one pair a, b (x_a - x_b = del) contributes:
+  /// momentum, Eq. 1: -m_a m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab;
+  /// laminar viscosity of Lo & Shao (2002), Eq. 2:
+  ///   m_a m_b 4 nu0 (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab;
+  /// or Monaghan's artificial viscosity, -m_a m_b Pi_ab grad_a W_ab with
+  ///   Pi_ab = -alpha cbar mu_ab / rhobar, mu_ab = h v_ab.r_ab/(r^2 + eta^2) (approaching pairs);
+  /// continuity, Eq. 3: drho_a/dt = m_b v_ab . grad_a W_ab (and a <-> b);
+  /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a)
+  ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del.
+  /// Forces are equal and opposite; mass and momentum are conserved.
+  template <class T>
+  SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
+                                               const FluidParticle<T> &b, T delx, T dely, T delz, T rsq)
+  {
+    const T r = sqrt(rsq);
+    const auto k = sph_kernel(prm.kernel, prm.dim, r, prm.h);
+    const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
+    const T vr = dvx * delx + dvy * dely + dvz * delz;    // v_ab . r_ab
+    const T rdw = k.fac * rsq;                             // r_ab . grad_a W_ab
+    FluidPairOut<T> out;
+    // pressure (and artificial viscosity) act along grad W
+    T coef = -a.mass * b.mass * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));
+    const T mu = prm.h * vr / (rsq + prm.eta2);
+    if (prm.viscosity == VISC_ARTIFICIAL && vr < T(0))
+      coef += a.mass * b.mass * prm.alpha * T(0.5) * (a.cs + b.cs) * mu / (T(0.5) * (a.rho + b.rho));
+    out.fx = coef * k.fac * delx;
+    out.fy = coef * k.fac * dely;
+    out.fz = coef * k.fac * delz;
+    if (prm.viscosity == VISC_LAMINAR) {
+      const T lam = a.mass * b.mass * T(4) * prm.nu0 * rdw / ((a.rho + b.rho) * (rsq + prm.eta2));
+      out.fx += lam * dvx;
+      out.fy += lam * dvy;
+      out.fz += lam * dvz;
+    }
+    const T vdw = vr * k.fac;    // v_ab . grad_a W_ab (= v_ba . grad_b W_ba)
+    out.drho_a = b.mass * vdw;
+    out.drho_b = a.mass * vdw;
+    if (prm.diffusion == DIFF_MOLTENI) {
+      const T d = T(2) * prm.delta * prm.h * T(0.5) * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) / (rsq + prm.eta2);
+      out.drho_a += d * b.mass / b.rho;
+      out.drho_b -= d * a.mass / a.rho;
+    }
+    out.w = k.w;
+    out.visc_rate = fabs(mu);
+    return out;
+  }
+
+  /// XSPH contribution of b to the velocity correction of a (Monaghan 1989):
+  /// epsilon m_b / rhobar_ab (v_b - v_a) W_ab; returned without epsilon.
+  template <class T> SPHLSM_INLINE T sph_xsph_weight(T mass_b, T rho_a, T rho_b, T w)
+  {
+    return mass_b * w / (T(0.5) * (rho_a + rho_b));
+  }
+
+  /// Symplectic density update of DualSPHysics' corrector:
+  /// rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -(drho/rho)^{n+1/2} dt.
+  template <class T> SPHLSM_INLINE T sph_density_corrector(T rho_n, T drho_half, T rho_half, T dt)
+  {
+    const T eps = -drho_half / rho_half * dt;
+    return rho_n * (T(2) - eps) / (T(2) + eps);
+  }
+
+  /// Time-step limits, Eqs. 23-24 (DualSPHysics): force dt_f = sqrt(h/|a|),
+  /// acoustic + viscous dt_cv = h/(c_s + max_b |mu_ab|), laminar diffusion
+  /// dt_nu = 0.125 h^2/nu0.
+  template <class T> SPHLSM_INLINE T sph_dt_force(T h, T acc)
+  {
+    return acc > T(0) ? sqrt(h / acc) : T(1e300);
+  }
+  template <class T> SPHLSM_INLINE T sph_dt_acoustic(T h, T cs, T visc_rate_max)
+  {
+    return h / (cs + visc_rate_max);
+  }
+
 }    // namespace phys
 }    // namespace SPHLSM_NS
 

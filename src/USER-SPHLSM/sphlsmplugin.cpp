@@ -10,7 +10,9 @@
 #include "version.h"
 
 #include "bond_sphlsm_spring.h"
+#include "fix_sphlsm_integrate.h"
 #include "fix_sphlsm_solid.h"
+#include "pair_sphlsm_fluid.h"
 
 #ifdef LMP_KOKKOS
 #include "bond_sphlsm_spring_kokkos.h"
@@ -32,6 +34,13 @@ template <class T, bool KK> void *bond_creator(void *ptr)
 {
   auto *lmp = static_cast<LAMMPS *>(ptr);
   require_kokkos(lmp, KK, "bond_style sphlsm/spring/kk");
+  return new T(lmp);
+}
+
+template <class T, bool KK> void *pair_creator(void *ptr)
+{
+  auto *lmp = static_cast<LAMMPS *>(ptr);
+  require_kokkos(lmp, KK, "pair_style sphlsm/fluid/kk");
   return new T(lmp);
 }
 
@@ -73,6 +82,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
         (lammpsplugin_factory1 *) &bond_creator<BondSPHLSMSpring, false>, nullptr);
   r.add("fix", "sphlsm/solid", "SPH-LSM elastic body: materials, constants, time step",
         nullptr, (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMSolid, false>);
+  r.add("pair", "sphlsm/fluid", "SPH-LSM weakly-compressible SPH fluid",
+        (lammpsplugin_factory1 *) &pair_creator<PairSPHLSMFluid, false>, nullptr);
+  r.add("fix", "sphlsm/integrate", "SPH-LSM symplectic integrator with XSPH and variable time step",
+        nullptr, (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMIntegrate, false>);
 
 #ifdef LMP_KOKKOS
   // LAMMPS keeps the name pointers: they must be string literals

@@ -1,0 +1,348 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Symplectic predictor-corrector of DualSPHysics with XSPH and a variable
+   time step (seed section II and III-D), for fluid, boundary and solid
+   particles.  One symplectic step of length dt takes two LAMMPS steps of
+   dt/2: the first one's forces (at x^n) drive the predictor, the second
+   one's (at x^{n+1/2}) the corrector.  Formulas: sphlsm_physics.h.
+------------------------------------------------------------------------- */
+
+#include "fix_sphlsm_integrate.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_sphlsm_solid.h"
+#include "force.h"
+#include "integrate.h"
+#include "modify.h"
+#include "output.h"
+#include "pair.h"
+#include "pair_sphlsm_fluid.h"
+#include "update.h"
+
+#include "sphlsm_physics.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace SPHLSM_NS;
+
+static constexpr double BIG = 1.0e300;
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
+    phase(0), irho(-1), irho_n(-1), iv_n(-1), pair(nullptr)
+{
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = NDT;
+  global_freq = 1;
+  extscalar = extvector = 0;
+  time_integrate = 1;
+  restart_global = 1;
+  for (double &d : dts) d = 0.0;
+
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "xsph") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate xsph", error);
+      epsilon_xsph = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (epsilon_xsph < 0.0 || epsilon_xsph > 1.0)
+        error->all(FLERR, iarg + 1, "Fix sphlsm/integrate xsph epsilon must be in [0, 1], got {}", epsilon_xsph);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "cfl") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate cfl", error);
+      cfl = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (cfl <= 0.0 || cfl > 1.0) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate cfl must be in (0, 1], got {}", cfl);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "dt") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate dt", error);
+      if (strcmp(arg[iarg + 1], "auto") == 0) variable_dt = 1;
+      else {
+        variable_dt = 0;
+        dt_full = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (dt_full <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate dt must be auto or > 0, got {}", dt_full);
+      }
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "dtmin") == 0 || strcmp(arg[iarg], "dtmax") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix sphlsm/integrate {}", arg[iarg]), error);
+      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (value <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate {} must be > 0, got {}", arg[iarg], value);
+      if (strcmp(arg[iarg], "dtmin") == 0) dtmin = value;
+      else dtmax = value;
+      iarg += 2;
+    } else
+      error->all(FLERR, iarg, "Unknown fix sphlsm/integrate keyword {}", arg[iarg]);
+  }
+  if (dtmin > dtmax) error->all(FLERR, "Fix sphlsm/integrate dtmin {} is larger than dtmax {}", dtmin, dtmax);
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHLSMIntegrate::~FixSPHLSMIntegrate()
+{
+  if (!id_state.empty() && modify->get_fix_by_id(id_state)) modify->delete_fix(id_state);
+}
+
+/* ----------------------------------------------------------------------
+   rho^n and v^n must survive the atom exchange between the predictor and
+   the corrector: a fix property/atom carries them
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::post_constructor()
+{
+  id_state = std::string("SPHLSM_STATE_") + id;
+  modify->add_fix(fmt::format("{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 ghost no", id_state));
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSPHLSMIntegrate::setmask()
+{
+  return FINAL_INTEGRATE | END_OF_STEP;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::init()
+{
+  pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
+  if (!pair) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix sphlsm/integrate cannot be used with run_style respa");
+  int flag, cols;
+  irho = atom->find_custom("rho", flag, cols);
+  irho_n = atom->find_custom("sphlsm_rho_n", flag, cols);
+  iv_n = atom->find_custom("sphlsm_v_n", flag, cols);
+  if (irho < 0) error->all(FLERR, "Fix sphlsm/integrate requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
+  if (irho_n < 0 || iv_n < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+}
+
+/* ----------------------------------------------------------------------
+   setup forces are at x^n: they set the first time step
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::setup(int /*vflag*/)
+{
+  if (phase == 0) {
+    compute_dt();
+    set_timestep(dt_full);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::final_integrate()
+{
+  if (phase == 0) {
+    predictor();
+    phase = 1;
+  } else {
+    corrector();
+    phase = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   after a corrector: the time step of the next symplectic step
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::end_of_step()
+{
+  if (phase == 0) {
+    compute_dt();
+    set_timestep(dt_full);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   x^{n+1/2} = x^n + dt/2 (v^n + eps xsph^n), v^{n+1/2} = v^n + dt/2 a^n,
+   rho^{n+1/2} = rho^n + dt/2 drho^n; rho^n and v^n kept for the corrector
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::predictor()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double *rho = atom->dvector[irho];
+  double *rho_n = atom->dvector[irho_n];
+  double **v_n = atom->darray[iv_n];
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dth = 0.5 * dt_full;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(amask[i] & groupbit)) continue;
+    const int t = type[i];
+    for (int d = 0; d < 3; d++) v_n[i][d] = v[i][d];
+    rho_n[i] = rho[i];
+    if (pair->rest_density(t) > 0.0) rho[i] += dth * pair->drho[i];    // fluid and boundary types
+    if (pair->is_boundary(t)) {
+      rho[i] = MAX(rho[i], pair->rest_density(t));    // DualSPHysics' DBC: no suction
+      continue;                                          // moved by fix move or fixed
+    }
+    const double dtfm = dth / (rmass ? rmass[i] : mass[t]);
+    const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
+    for (int d = 0; d < 3; d++) {
+      x[i][d] += dth * (v[i][d] + eps * pair->xsph[i][d]);
+      v[i][d] += dtfm * f[i][d];
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   v^{n+1} = v^n + dt a^{n+1/2}, x^{n+1} = x^{n+1/2} + dt/2 (v^{n+1} + eps xsph),
+   rho^{n+1} = rho^n (2 - e)/(2 + e), e = -dt drho/rho at n+1/2
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::corrector()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double *rho = atom->dvector[irho];
+  const double *rho_n = atom->dvector[irho_n];
+  double **v_n = atom->darray[iv_n];
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dt = dt_full, dth = 0.5 * dt_full;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(amask[i] & groupbit)) continue;
+    const int t = type[i];
+    if (pair->rest_density(t) > 0.0) rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
+    if (pair->is_boundary(t)) {
+      rho[i] = MAX(rho[i], pair->rest_density(t));
+      continue;
+    }
+    const double dtfm = dt / (rmass ? rmass[i] : mass[t]);
+    const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
+    for (int d = 0; d < 3; d++) {
+      v[i][d] = v_n[i][d] + dtfm * f[i][d];
+      x[i][d] += dth * (v[i][d] + eps * pair->xsph[i][d]);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   dt = min(C min(dt_f, dt_cv, dt_nu), dt_LSM), seed section III-D and Eqs. 23-25
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::compute_dt()
+{
+  if (!variable_dt) {
+    dts[DT_STEP] = dt_full;
+    return;
+  }
+  double **f = atom->f;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int *amask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double h = pair->smoothing_length();
+
+  double mine[2] = {BIG, BIG};
+  for (int i = 0; i < nlocal; i++) {
+    if (!(amask[i] & groupbit) || !pair->is_fluid(type[i])) continue;
+    const double m = rmass ? rmass[i] : mass[type[i]];
+    const double acc = sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / m;
+    mine[0] = MIN(mine[0], phys::sph_dt_force(h, acc));
+    mine[1] = MIN(mine[1], phys::sph_dt_acoustic(h, pair->soundspeed[i], pair->viscmax[i]));
+  }
+  double all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MIN, world);
+  dts[DT_FORCE] = all[0];
+  dts[DT_ACOUSTIC] = all[1];
+  const double nu = pair->kinematic_viscosity();
+  dts[DT_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu / cfl : BIG;    // C times this is 0.125 h^2/nu
+  dts[DT_SOLID] = BIG;
+  for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid"))
+    dts[DT_SOLID] = MIN(dts[DT_SOLID], ifix->compute_scalar());
+
+  double dt = MIN(cfl * MIN(MIN(dts[DT_FORCE], dts[DT_ACOUSTIC]), dts[DT_VISCOUS]), dts[DT_SOLID]);
+  if (dt < dtmin)
+    error->all(FLERR, "Fix sphlsm/integrate: the time step collapsed to {:.6g} (dtmin {:.6g}); limits: force {:.6g}, "
+               "acoustic {:.6g}, solid {:.6g}.  Check the speed of sound, h and the initial state", dt, dtmin,
+               dts[DT_FORCE], dts[DT_ACOUSTIC], dts[DT_SOLID]);
+  if (dt >= BIG) dt = dt_full > 0.0 ? dt_full : update->dt * 2.0;
+  dt_full = MIN(dt, dtmax);
+  dts[DT_STEP] = dt_full;
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS' timestep is half the symplectic step, set as fix dt/reset does
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::set_timestep(double dt)
+{
+  if (0.5 * dt == update->dt) return;
+  update->update_time();
+  update->dt = 0.5 * dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (const auto &ifix : modify->get_fix_list())
+    if (ifix != this) ifix->reset_dt();
+  output->reset_dt();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::reset_dt()
+{
+  if (!variable_dt) dt_full = 2.0 * update->dt;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSPHLSMIntegrate::compute_scalar()
+{
+  return dt_full;
+}
+
+/* ----------------------------------------------------------------------
+   1 dt (full symplectic step), 2 force limit, 3 acoustic/viscous limit,
+   4 laminar diffusion limit / C, 5 elastic limit (all before the factor C)
+------------------------------------------------------------------------- */
+
+double FixSPHLSMIntegrate::compute_vector(int n)
+{
+  return dts[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::write_restart(FILE *fp)
+{
+  const double list[2] = {double(phase), dt_full};
+  if (comm->me == 0) {
+    const int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::restart(char *buf)
+{
+  const auto *list = (double *) buf;
+  phase = static_cast<int>(list[0]);
+  dt_full = list[1];
+}

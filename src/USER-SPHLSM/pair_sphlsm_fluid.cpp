@@ -1,0 +1,463 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Weakly-compressible SPH fluid of SPH-LSM (seed section II, as in
+   DualSPHysics): Wendland or cubic-spline kernel, Tait equation of state,
+   laminar (Lo & Shao) or artificial (Monaghan) viscosity, continuity with
+   optional delta-SPH diffusion, XSPH sums, and DualSPHysics' dynamic
+   boundary particles.  Formulas: sphlsm_physics.h.
+------------------------------------------------------------------------- */
+
+#include "pair_sphlsm_fluid.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace SPHLSM_NS;
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
+    Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
+    gamma(nullptr), fluid(nullptr), boundary(nullptr), irho(-1), nmax(0), pressure(nullptr), comm_phase(0)
+{
+  params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 0.0, 1.0e-6, 0.0, 0.0, 0.0};
+  comm_forward = 1;
+  comm_reverse = 5;
+  restartinfo = 1;
+  single_enable = 0;
+  one_coeff = 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHLSMFluid::~PairSPHLSMFluid()
+{
+  if (copymode) return;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(rho0);
+    memory->destroy(c0);
+    memory->destroy(gamma);
+    memory->destroy(fluid);
+    memory->destroy(boundary);
+  }
+  memory->destroy(drho);
+  memory->destroy(xsph);
+  memory->destroy(viscmax);
+  memory->destroy(soundspeed);
+  memory->destroy(pressure);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::grow_arrays(int n)
+{
+  nmax = n;
+  memory->destroy(drho);
+  memory->destroy(xsph);
+  memory->destroy(viscmax);
+  memory->destroy(soundspeed);
+  memory->destroy(pressure);
+  memory->create(drho, nmax, "pair:drho");
+  memory->create(xsph, nmax, 3, "pair:xsph");
+  memory->create(viscmax, nmax, "pair:viscmax");
+  memory->create(soundspeed, nmax, "pair:soundspeed");
+  memory->create(pressure, nmax, "pair:pressure");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  if (atom->nmax > nmax) grow_arrays(atom->nmax);
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double *rho = atom->dvector[irho];
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+
+  // densities of ghosts, then pressure and sound speed once per atom
+
+  comm_phase = 0;
+  comm->forward_comm(this);
+  for (int i = 0; i < nall; i++) {
+    const int t = type[i];
+    if (fluid[t]) {
+      pressure[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]);
+      soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
+    } else
+      pressure[i] = soundspeed[i] = 0.0;
+    drho[i] = viscmax[i] = 0.0;
+    xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
+  }
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    if (!fluid[itype]) continue;
+    const phys::FluidParticle<double> a = {rho[i], pressure[i], soundspeed[i], rmass ? rmass[i] : mass[itype],
+                                           v[i][0], v[i][1], v[i][2]};
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if (!fluid[jtype] || (boundary[itype] && boundary[jtype])) continue;
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const phys::FluidParticle<double> b = {rho[j], pressure[j], soundspeed[j], rmass ? rmass[j] : mass[jtype],
+                                             v[j][0], v[j][1], v[j][2]};
+      const auto out = phys::sph_fluid_pair(params, a, b, delx, dely, delz, rsq);
+
+      f[i][0] += out.fx;
+      f[i][1] += out.fy;
+      f[i][2] += out.fz;
+      drho[i] += out.drho_a;
+      const double wb = phys::sph_xsph_weight(b.mass, a.rho, b.rho, out.w);
+      xsph[i][0] += wb * (b.vx - a.vx);
+      xsph[i][1] += wb * (b.vy - a.vy);
+      xsph[i][2] += wb * (b.vz - a.vz);
+      viscmax[i] = MAX(viscmax[i], out.visc_rate);
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= out.fx;
+        f[j][1] -= out.fy;
+        f[j][2] -= out.fz;
+        drho[j] += out.drho_b;
+        const double wa = phys::sph_xsph_weight(a.mass, a.rho, b.rho, out.w);
+        xsph[j][0] += wa * (a.vx - b.vx);
+        xsph[j][1] += wa * (a.vy - b.vy);
+        xsph[j][2] += wa * (a.vz - b.vz);
+        viscmax[j] = MAX(viscmax[j], out.visc_rate);
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, out.fx, out.fy, out.fz, delx, dely, delz);
+    }
+  }
+
+  if (newton_pair) {
+    comm_phase = 1;
+    comm->reverse_comm(this);
+  }
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sphlsm/fluid h [kernel K] [viscosity laminar nu | artificial alpha | none] [delta d]
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::settings(int narg, char **arg)
+{
+  if (narg < 1) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid", error);
+  params.h = utils::numeric(FLERR, arg[0], false, lmp);
+  if (params.h <= 0.0) error->all(FLERR, "Pair style sphlsm/fluid smoothing length h must be > 0, got {}", params.h);
+  params.kernel = phys::KERNEL_WENDLAND;
+  params.viscosity = phys::VISC_LAMINAR;
+  params.nu0 = 1.0e-6;
+  params.diffusion = phys::DIFF_NONE;
+  int iarg = 1;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "kernel") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid kernel", error);
+      if (strcmp(arg[iarg + 1], "wendland") == 0) params.kernel = phys::KERNEL_WENDLAND;
+      else if (strcmp(arg[iarg + 1], "cubic") == 0) params.kernel = phys::KERNEL_CUBIC;
+      else error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid kernel must be wendland or cubic, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "viscosity") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid viscosity", error);
+      if (strcmp(arg[iarg + 1], "none") == 0) {
+        params.viscosity = phys::VISC_NONE;
+        iarg += 2;
+        continue;
+      }
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid viscosity", error);
+      const double value = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (value < 0.0) error->all(FLERR, iarg + 2, "Pair style sphlsm/fluid viscosity must be >= 0, got {}", value);
+      if (strcmp(arg[iarg + 1], "laminar") == 0) {
+        params.viscosity = phys::VISC_LAMINAR;
+        params.nu0 = value;
+      } else if (strcmp(arg[iarg + 1], "artificial") == 0) {
+        params.viscosity = phys::VISC_ARTIFICIAL;
+        params.alpha = value;
+      } else
+        error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid viscosity must be laminar, artificial or none, got {}", arg[iarg + 1]);
+      iarg += 3;
+    } else if (strcmp(arg[iarg], "delta") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid delta", error);
+      params.delta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (params.delta < 0.0) error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid delta must be >= 0, got {}", params.delta);
+      params.diffusion = params.delta > 0.0 ? phys::DIFF_MOLTENI : phys::DIFF_NONE;
+      iarg += 2;
+    } else
+      error->all(FLERR, iarg, "Unknown pair_style sphlsm/fluid keyword {}", arg[iarg]);
+  }
+  params.eta2 = 0.01 * params.h * params.h;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(rho0, n, "pair:rho0");
+  memory->create(c0, n, "pair:c0");
+  memory->create(gamma, n, "pair:gamma");
+  memory->create(fluid, n, "pair:fluid");
+  memory->create(boundary, n, "pair:boundary");
+  for (int i = 0; i < n; i++) {
+    fluid[i] = boundary[i] = 0;
+    rho0[i] = c0[i] = 0.0;
+    gamma[i] = 7.0;
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I I rho0 c0 [gamma g] [boundary]    fluid or boundary type
+   pair_coeff I J                                 I, J interact (also by mixing)
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::coeff(int narg, char **arg)
+{
+  if (narg < 2) utils::missing_cmd_args(FLERR, "pair_coeff for sphlsm/fluid", error);
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  const bool props = narg > 2;
+  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0;
+  int boundary_one = 0;
+  if (props) {
+    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary]");
+    rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
+    c0_one = utils::numeric(FLERR, arg[3], false, lmp);
+    if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
+    if (c0_one <= 0.0) error->all(FLERR, 3, "Pair_coeff sphlsm/fluid speed of sound c0 must be > 0, got {}", c0_one);
+    int iarg = 4;
+    while (iarg < narg) {
+      if (strcmp(arg[iarg], "gamma") == 0) {
+        if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid gamma", error);
+        gamma_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (gamma_one <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid gamma must be > 0, got {}", gamma_one);
+        iarg += 2;
+      } else if (strcmp(arg[iarg], "boundary") == 0) {
+        boundary_one = 1;
+        iarg += 1;
+      } else
+        error->all(FLERR, iarg, "Unknown pair_coeff sphlsm/fluid keyword {}", arg[iarg]);
+    }
+  }
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      if (props && i != j) continue;    // per-type properties go on the diagonal
+      if (props) {
+        rho0[i] = rho0_one;
+        c0[i] = c0_one;
+        gamma[i] = gamma_one;
+        fluid[i] = 1;
+        boundary[i] = boundary_one;
+      }
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0)
+    error->all(FLERR, "Pair_coeff sphlsm/fluid: rho0 and c0 belong to one type at a time (pair_coeff I I ... or * *)");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::init_style()
+{
+  int flag, cols;
+  irho = atom->find_custom("rho", flag, cols);
+  if (irho < 0 || flag != 1 || cols != 0)
+    error->all(FLERR, "Pair style sphlsm/fluid requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
+  if (!comm->ghost_velocity) error->all(FLERR, "Pair style sphlsm/fluid requires 'comm_modify vel yes'");
+  params.dim = domain->dimension;
+  neighbor->add_request(this);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHLSMFluid::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0 && fluid[i] && fluid[j]) setflag[i][j] = 1;    // mixing: fluids interact
+  return 2.0 * params.h;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    fwrite(&fluid[i], sizeof(int), 1, fp);
+    fwrite(&boundary[i], sizeof(int), 1, fp);
+    fwrite(&rho0[i], sizeof(double), 1, fp);
+    fwrite(&c0[i], sizeof(double), 1, fp);
+    fwrite(&gamma[i], sizeof(double), 1, fp);
+    for (int j = i; j <= atom->ntypes; j++) fwrite(&setflag[i][j], sizeof(int), 1, fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    if (me == 0) {
+      utils::sfread(FLERR, &fluid[i], sizeof(int), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &boundary[i], sizeof(int), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &rho0[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
+    }
+    MPI_Bcast(&fluid[i], 1, MPI_INT, 0, world);
+    MPI_Bcast(&boundary[i], 1, MPI_INT, 0, world);
+    MPI_Bcast(&rho0[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::write_restart_settings(FILE *fp)
+{
+  fwrite(&params, sizeof(params), 1, fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &params, sizeof(params), 1, fp, nullptr, error);
+  MPI_Bcast(&params, sizeof(params), MPI_CHAR, 0, world);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    if (fluid[i]) fprintf(fp, "%d %.15g %.15g gamma %.15g%s\n", i, rho0[i], c0[i], gamma[i], boundary[i] ? " boundary" : "");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (i == j && fluid[i])
+        fprintf(fp, "%d %d %.15g %.15g gamma %.15g%s\n", i, j, rho0[i], c0[i], gamma[i], boundary[i] ? " boundary" : "");
+      else if (i != j && setflag[i][j])
+        fprintf(fp, "%d %d\n", i, j);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHLSMFluid::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  const double *rho = atom->dvector[irho];
+  for (int i = 0; i < n; i++) buf[i] = rho[list[i]];
+  return n;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::unpack_forward_comm(int n, int first, double *buf)
+{
+  double *rho = atom->dvector[irho];
+  for (int i = 0; i < n; i++) rho[first + i] = buf[i];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHLSMFluid::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    buf[m++] = drho[i];
+    buf[m++] = xsph[i][0];
+    buf[m++] = xsph[i][1];
+    buf[m++] = xsph[i][2];
+    buf[m++] = viscmax[i];
+  }
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    drho[j] += buf[m++];
+    xsph[j][0] += buf[m++];
+    xsph[j][1] += buf[m++];
+    xsph[j][2] += buf[m++];
+    viscmax[j] = MAX(viscmax[j], buf[m]);
+    m++;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *PairSPHLSMFluid::extract(const char *str, int &dim)
+{
+  dim = 1;
+  if (strcmp(str, "rho0") == 0) return (void *) rho0;
+  if (strcmp(str, "c0") == 0) return (void *) c0;
+  dim = 0;
+  if (strcmp(str, "h") == 0) return (void *) &params.h;
+  return nullptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHLSMFluid::memory_usage()
+{
+  return Pair::memory_usage() + 7.0 * nmax * sizeof(double);
+}

@@ -1,0 +1,70 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sphlsm/fluid,PairSPHLSMFluid);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPHLSM_FLUID_H
+#define LMP_PAIR_SPHLSM_FLUID_H
+
+#include "pair.h"
+#include "sphlsm_physics.h"
+
+namespace LAMMPS_NS {
+
+class PairSPHLSMFluid : public Pair {
+ public:
+  PairSPHLSMFluid(class LAMMPS *);
+  ~PairSPHLSMFluid() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // what fix sphlsm/integrate reads after each force computation
+  double *drho;          // density rate per atom (continuity + diffusion)
+  double **xsph;         // XSPH velocity correction per atom, without epsilon
+  double *viscmax;       // max over neighbours of |h v.r/(r^2 + eta^2)|, Eq. 24
+  double *soundspeed;    // per atom, at the current density
+  int is_boundary(int itype) const { return boundary[itype]; }
+  int is_fluid(int itype) const { return fluid[itype] && !boundary[itype]; }
+  double rest_density(int itype) const { return rho0[itype]; }
+  double smoothing_length() const { return params.h; }
+  double kinematic_viscosity() const { return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0; }
+  int rho_index() const { return irho; }
+
+ protected:
+  SPHLSM_NS::phys::FluidParams<double> params;
+  double *rho0, *c0, *gamma;     // per type
+  int *fluid, *boundary;         // per type: has fluid properties; is a boundary (DualSPHysics' DBC)
+  int irho;                      // index of d_rho
+  int nmax;
+  double *pressure;
+  int comm_phase;                // 0: forward rho; reverse: drho, xsph, viscmax
+
+  void allocate();
+  virtual void grow_arrays(int);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

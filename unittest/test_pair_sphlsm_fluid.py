@@ -1,0 +1,132 @@
+"""pair_style sphlsm/fluid: a pair of particles against a hand computation
+(Eqs. 1-4, Wendland kernel, laminar and artificial viscosity, delta-SPH),
+momentum conservation in a periodic box, 1 vs 2 ranks, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+import harness
+from sphlsm import fluid
+
+DP = 0.01
+RHO0, C0, GAMMA = 1000.0, 20.0, 7.0
+
+
+def wendland(r, h, dim=3):
+    q = r / h
+    a = 21 / (16 * math.pi * h ** 3) if dim == 3 else 7 / (4 * math.pi * h ** 2)
+    return a * (1 - q / 2) ** 4 * (2 * q + 1), a * (-5 * q) * (1 - q / 2) ** 3 / h    # W, dW/dr
+
+
+def tait(rho):
+    return C0 ** 2 * RHO0 / GAMMA * ((rho / RHO0) ** GAMMA - 1)
+
+
+def two_particles(visc="laminar 1e-3", pair_args=""):
+    """Two particles of a non-periodic box, with chosen densities and velocities."""
+    h = 0.012
+    cmds = ["units si", "dimension 3", "boundary f f f", "atom_style atomic", "atom_modify map array",
+            "region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box", "create_box 1 box",
+            "create_atoms 1 single 0.0 0.0 0.0 units box", "create_atoms 1 single 0.006 0.004 -0.003 units box",
+            "mass 1 0.001", "fix rho all property/atom d_rho ghost yes",
+            "set atom 1 d_rho 1010.0", "set atom 2 d_rho 995.0",
+            "velocity all set 0 0 0 units box", "set atom 1 vx 0.3 vy -0.1 vz 0.2", "set atom 2 vx -0.2 vy 0.05 vz 0.1",
+            f"pair_style sphlsm/fluid {h} viscosity {visc} {pair_args}", f"pair_coeff * * {RHO0} {C0}",
+            "comm_modify vel yes", "run 0"]
+    return cmds, h
+
+
+@pytest.mark.parametrize("visc", ["laminar 1e-3", "artificial 0.1", "none"])
+def test_pair_by_hand(mode, visc):
+    cmds, h = two_particles(visc)
+    res = harness.run(mode, cmds, atoms=["f"]).check()
+    xa, xb = np.zeros(3), np.array([0.006, 0.004, -0.003])
+    va, vb = np.array([0.3, -0.1, 0.2]), np.array([-0.2, 0.05, 0.1])
+    ra, rb, m = 1010.0, 995.0, 0.001
+    d = xa - xb
+    r = np.linalg.norm(d)
+    _, dw = wendland(r, h)
+    grad = dw * d / r                                    # grad_a W_ab
+    f = -m * m * (tait(ra) / ra ** 2 + tait(rb) / rb ** 2) * grad
+    vab = va - vb
+    eta2 = 0.01 * h * h
+    kind, *val = visc.split()
+    if kind == "laminar":
+        f += m * m * 4 * float(val[0]) * (d @ grad) / ((ra + rb) * (r * r + eta2)) * vab
+    elif kind == "artificial" and vab @ d < 0:
+        cs = lambda rho: C0 * (rho / RHO0) ** ((GAMMA - 1) / 2)
+        mu = h * (vab @ d) / (r * r + eta2)
+        pi_ab = -float(val[0]) * 0.5 * (cs(ra) + cs(rb)) * mu / (0.5 * (ra + rb))
+        f += -m * m * pi_ab * grad
+    assert res["f"][0] == pytest.approx(f, rel=1e-10)
+    assert res["f"][1] == pytest.approx(-f, rel=1e-10)
+
+
+def test_density_rate_by_hand(mode):
+    """Continuity (Eq. 3) and delta-SPH read back through a tiny symplectic
+    half step: rho^{n+1/2} = rho^n + dt/2 drho/dt."""
+    cmds, h = two_particles("none", "delta 0.1")
+    dt = 1e-7
+    cmds = cmds[:-1] + [f"fix sph all sphlsm/integrate dt {dt} xsph 0", "run 1"]
+    res = harness.run(mode, cmds, atoms=["d_rho"]).check()
+    xa, xb = np.zeros(3), np.array([0.006, 0.004, -0.003])
+    va, vb = np.array([0.3, -0.1, 0.2]), np.array([-0.2, 0.05, 0.1])
+    ra, rb, m = 1010.0, 995.0, 0.001
+    d = xa - xb
+    r = np.linalg.norm(d)
+    _, dw = wendland(r, h)
+    grad = dw * d / r
+    cont = m * (va - vb) @ grad
+    cs = lambda rho: C0 * (rho / RHO0) ** ((GAMMA - 1) / 2)
+    diff = 2 * 0.1 * h * 0.5 * (cs(ra) + cs(rb)) * (rb - ra) * (-(d @ grad)) / (r * r + 0.01 * h * h)
+    drho_a = cont + diff * m / rb
+    drho_b = cont - diff * m / ra
+    assert res["d_rho"][0] == pytest.approx(ra + 0.5 * dt * drho_a, rel=1e-13)
+    assert res["d_rho"][1] == pytest.approx(rb + 0.5 * dt * drho_b, rel=1e-13)
+
+
+def periodic_box(dim=3, n=(8, 7, 6)):
+    cmds = fluid.box(n, DP, dim=dim, c0=C0, viscosity="laminar 1e-3", pair_args="delta 0.1")
+    cmds += [f"displace_atoms all random {0.1 * DP} {0.1 * DP} {0.1 * DP if dim == 3 else 0} 11 units box",
+             "variable vx atom 0.1*sin(2*PI*y/0.07)", "variable vy atom 0.1*cos(2*PI*x/0.08)",
+             "variable r atom 1000+5*sin(2*PI*x/0.08)*cos(2*PI*y/0.07)", "set group all d_rho v_r",
+             "velocity all set v_vx v_vy NULL units box", "run 0"]
+    return cmds
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_momentum_conserved(mode, dim):
+    res = harness.run(mode, periodic_box(dim), atoms=["f"]).check()
+    f = res["f"]
+    assert np.abs(f.sum(axis=0)).max() <= 1e-12 * np.abs(f).sum()
+
+
+@pytest.fixture(scope="module")
+def box_plain():
+    return harness.run("plain", periodic_box(3), atoms=["f"]).check()
+
+
+def test_modes_agree(mode, box_plain):
+    res = box_plain if mode == "plain" else harness.run(mode, periodic_box(3), atoms=["f"]).check()
+    assert np.abs(res["f"] - box_plain["f"]).max() <= 1e-10 * np.abs(box_plain["f"]).max()
+
+
+@pytest.mark.parametrize("change, message", [
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0"), "smoothing length h must be > 0, got 0"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid -1"), "must be > 0, got -1"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000.0 0"), "speed of sound c0 must be > 0, got 0"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * -5 20"), "rest density rho0 must be > 0, got -5"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 gamma 0"), "gamma must be > 0, got 0"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 kernel gauss"), "kernel must be wendland or cubic, got gauss"),
+    (("fix rho all property/atom d_rho ghost yes", "fix rho all property/atom d_rh ghost yes"), "requires the per-atom density d_rho"),
+    (("comm_modify vel yes", "comm_modify vel no"), "requires 'comm_modify vel yes'"),
+])
+def test_bad_input(change, message):
+    cmds, _ = two_particles("laminar 1e-3")
+    old, new = change
+    cmds = [c.replace(old, new) if c.startswith(old.split()[0]) else c for c in cmds]
+    cmds = [c for c in cmds if not (new.endswith("d_rh ghost yes") and c.startswith("set atom") and "d_rho" in c)]
+    res = harness.run("plain", cmds)
+    assert res.error is not None and message in res.error, res.error
