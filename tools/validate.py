@@ -21,6 +21,10 @@ CASES = {
              ["--N", "4", "6", "--E", "1e7", "1e8", "--model", "cell", "paper", "--protocol", "relax", "--moduli"],
              ["--N", "4", "6", "8", "10", "12", "--E", "1e7", "1e8", "--model", "cell", "paper",
               "--paper-max-N", "10", "--moduli", "--plots"]),
+    "hydrostatic": ("SPH water at rest in a tank: pressure profile, free-surface drift",
+                    "examples/hydrostatic/hydrostatic.py",
+                    ["--dp", "0.05"],
+                    ["--dp", "0.05", "0.025"]),
 }
 
 

@@ -169,10 +169,11 @@ def main(argv=None):
         if a.moduli:
             from sphlsm.elastic import measure
             m = measure(E=1.0e7, nu=NU, dim=3, model=model, mode=a.mode)
-            metrics.append({"name": f"E_eff_{model}", "value": m["E_eff"], "reference": 1.0e7,
-                            "error": m["E_error"], "tolerance": 0.01, "pass": abs(m["E_error"]) <= 0.01})
-            metrics.append({"name": f"nu_eff_{model}", "value": m["nu_eff"], "reference": NU,
-                            "error": m["nu_eff"] / NU - 1.0, "tolerance": 0.01, "pass": abs(m["nu_eff"] / NU - 1) <= 0.01})
+            e_err, nu_err = float(m["E_error"]), float(m["nu_eff"] / NU - 1.0)
+            metrics.append({"name": f"E_eff_{model}", "value": float(m["E_eff"]), "reference": 1.0e7,
+                            "error": e_err, "tolerance": 0.01, "pass": abs(e_err) <= 0.01})
+            metrics.append({"name": f"nu_eff_{model}", "value": float(m["nu_eff"]), "reference": NU,
+                            "error": nu_err, "tolerance": 0.01, "pass": abs(nu_err) <= 0.01})
 
     if a.stability:
         for model in a.model:

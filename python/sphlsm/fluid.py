@@ -36,3 +36,47 @@ def box(n, dp, dim=3, periodic=True, rho0=1000.0, c0=20.0, h=None, extra_types=0
         f"neighbor {0.1 * h} bin",
     ]
     return cmds
+
+
+def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0, g=9.81, c0=None, h=None,
+         viscosity="laminar 1e-6", pair_args="", atom_style="atomic"):
+    """Commands for water of depth `depth` in a tank `width` wide (x) and
+    `height` high (z), with walls and a floor of boundary particles (type 2,
+    DualSPHysics' dynamic boundaries), periodic along y over `length` in 3-D.
+    Water and boundary particles start in hydrostatic equilibrium:
+    rho = rho0 (1 + rho0 g max(H - z, 0)/B)^(1/gamma).
+    Returns (commands, info) with h, c0 and the particle layout."""
+    h = h or smoothing_length(dp, dim)
+    layers = layers or int(-(-2 * h // dp))    # walls as thick as the kernel support
+    c0 = c0 or 10.0 * (g * depth) ** 0.5        # Mach number 0.1 for the fastest flow sqrt(g H)
+    gamma = 7.0
+    B = c0 * c0 * rho0 / gamma
+    wall = layers * dp
+    zaxis = "z" if dim == 3 else "y"
+    if dim == 3:
+        length = length or 4 * dp
+        box = f"region box block {-wall} {width + wall} 0 {length} {-wall} {height} units box"
+        water = f"region water block 0 {width} 0 {length} 0 {depth} units box"
+        inside = f"region walls block 0 {width} INF INF 0 INF side out units box"
+        bnd = "f p f"
+    else:
+        box = f"region box block {-wall} {width + wall} {-wall} {height} -0.5 0.5 units box"
+        water = f"region water block 0 {width} 0 {depth} -0.5 0.5 units box"
+        inside = f"region walls block 0 {width} 0 INF INF INF side out units box"
+        bnd = "f f p"
+    cmds = [
+        "units si", f"dimension {dim}", f"boundary {bnd}", f"atom_style {atom_style}", "atom_modify map array",
+        f"lattice {'sc' if dim == 3 else 'sq'} {dp} origin 0.5 0.5 {0.5 if dim == 3 else 0.0}", box,
+        "create_box 2 box", water, "create_atoms 1 region water", inside,
+        "create_atoms 2 region walls", f"mass * {rho0 * dp ** dim}",
+        "fix rho all property/atom d_rho ghost yes",
+        # fluid and boundary particles alike (as DualSPHysics does), rho0 above the water
+        f"variable rho0 atom {rho0}*(1+{rho0 * g}*({depth}-{zaxis})*({zaxis}<{depth})/{B})^(1/{gamma})",
+        "set group all d_rho v_rho0",
+        "reset_atoms id sort yes",
+        f"pair_style sphlsm/fluid {h!r} viscosity {viscosity} {pair_args}".rstrip(),
+        f"pair_coeff 1 1 {rho0} {c0}", f"pair_coeff 2 2 {rho0} {c0} boundary",
+        "comm_modify vel yes", f"neighbor {0.1 * h} bin",
+        "group water type 1", "group walls type 2",
+    ]
+    return cmds, {"h": h, "c0": c0, "layers": layers, "B": B}

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Hydrostatic tank: water 0.55 m deep at rest under gravity, walls and floor
+of DualSPHysics-style boundary particles, periodic along y (3-D) or 2-D.
+
+    python3 hydrostatic.py [--dp 0.05 ...] [--dim 3] [--tend 2] [--mode plain|kk] [--out DIR]
+
+Starts in hydrostatic equilibrium and runs to tend.  Metrics: the relative
+L2 error of the pressure p = B((rho/rho0)^7 - 1) of the fluid particles more
+than 2h below the surface and 2h away from the walls and the floor against
+rho0 g (H - z),
+averaged over the last quarter of the run (tolerance 2 %), and the drift of
+the free surface (the mean height of the top layer) in particle spacings
+(tolerance 0.5 dp).
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from sphlsm import fluid  # noqa: E402
+
+DEPTH, WIDTH, HEIGHT, G, RHO0 = 0.55, 1.0, 0.7, 9.81, 1000.0
+
+
+def run(dp, dim=3, tend=2.0, mode="plain"):
+    from lammps import lammps
+    cmds, info = fluid.tank(WIDTH, DEPTH, HEIGHT, dp, dim=dim, g=G, viscosity="laminar 1e-6", pair_args="delta 0.1")
+    down = "0 0 -1" if dim == 3 else "0 -1 0"
+    cmds += [f"fix gravity water gravity {G} vector {down}", "fix sph all sphlsm/integrate",
+             "thermo_style custom step time f_sph f_sph[2] f_sph[3]", "thermo 200", "run 0"]
+    args = ["-nocite", "-log", "none", "-screen", "none"]
+    if mode == "kk":
+        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
+    lmp = lammps(cmdargs=args)
+    lmp.commands_list(cmds)
+    zc = 2 if dim == 3 else 1
+    h = info["h"]
+
+    def sample():
+        n = lmp.get_natoms()
+        x = np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3)
+        t = np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n)
+        rho = np.ctypeslib.as_array(lmp.gather("d_rho", 1, 1)).reshape(n)
+        return x[t == 1], rho[t == 1]
+
+    x0, _ = sample()
+    top = x0[:, zc] > DEPTH - dp
+    surface0 = x0[top, zc].mean()
+    t0 = time.perf_counter()
+    steps, profiles = 0, []
+    while lmp.get_thermo("time") < tend:
+        lmp.command(f"run 100 pre {'no' if steps else 'yes'} post no")
+        steps += 100
+        if lmp.get_thermo("time") >= 0.75 * tend:
+            x, rho = sample()
+            profiles.append((x, rho))
+    wall = time.perf_counter() - t0
+    x, _ = sample()
+    drift = (x[top, zc].mean() - surface0) / dp
+    natoms = lmp.get_natoms()
+    lmp.close()
+
+    B = info["c0"] ** 2 * RHO0 / 7.0
+    errs = []
+    for x, rho in profiles:
+        inner = (x[:, zc] < DEPTH - 2 * h) & (x[:, zc] > 2 * h) & (x[:, 0] > 2 * h) & (x[:, 0] < WIDTH - 2 * h)
+        p = B * ((rho[inner] / RHO0) ** 7 - 1)
+        pref = RHO0 * G * (DEPTH - x[inner, zc])
+        errs.append(np.sqrt(np.sum((p - pref) ** 2) / np.sum(pref ** 2)))
+    return {"dp": dp, "dim": dim, "pressure_l2": float(np.mean(errs)), "surface_drift_dp": float(drift),
+            "particles": natoms, "steps": steps, "wall_s": wall, "h": h, "c0": info["c0"]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dp", type=float, nargs="+", default=[0.05])
+    ap.add_argument("--dim", type=int, default=3, choices=[2, 3])
+    ap.add_argument("--tend", type=float, default=2.0)
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--out")
+    a = ap.parse_args(argv)
+    metrics, runs = [], []
+    for dp in a.dp:
+        r = run(dp, dim=a.dim, tend=a.tend, mode=a.mode)
+        runs.append(r)
+        tag = f"dp{dp:g}"
+        metrics.append({"name": f"pressure_l2_{tag}", "value": r["pressure_l2"], "reference": 0.0,
+                        "error": r["pressure_l2"], "tolerance": 0.02, "pass": r["pressure_l2"] <= 0.02})
+        metrics.append({"name": f"surface_drift_{tag}", "value": r["surface_drift_dp"], "reference": 0.0,
+                        "error": r["surface_drift_dp"], "tolerance": 0.5, "pass": abs(r["surface_drift_dp"]) <= 0.5})
+        print(f"dp {dp:g} ({a.dim}-D, h {r['h']:.4g}, c0 {r['c0']:.3g}): pressure L2 error {100 * r['pressure_l2']:.2f} %, "
+              f"surface drift {r['surface_drift_dp']:+.3f} dp, {r['particles']} particles, {r['steps']} steps, "
+              f"{r['wall_s']:.1f} s", flush=True)
+    summary = {"case": "hydrostatic", "particles": max(r["particles"] for r in runs),
+               "steps": sum(r["steps"] for r in runs), "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
+               "notes": "errors are fractions (pressure) and particle spacings (surface); steps are LAMMPS half steps"}
+    if a.out:
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+if __name__ == "__main__":
+    main()
