@@ -25,6 +25,10 @@ CASES = {
                     "examples/hydrostatic/hydrostatic.py",
                     ["--dp", "0.05"],
                     ["--dp", "0.05", "0.025"]),
+    "poiseuille": ("laminar viscosity: start-up Poiseuille flow between plates vs the series solution",
+                   "examples/poiseuille/poiseuille.py",
+                   ["--n", "20", "40"],
+                   ["--n", "10", "20", "40", "80"]),
 }
 
 
