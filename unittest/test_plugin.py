@@ -13,7 +13,7 @@ import harness
 
 ROOT = Path(os.environ.get("SPHLSM_ROOT", Path(__file__).resolve().parents[1]))
 PLUGIN = ROOT / "build/plugin/sphlsmplugin.so"
-STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid")]
+STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid"), ("pair", "sphlsm/fluid"), ("fix", "sphlsm/integrate")]
 SUFFIXES = ["", "/kk", "/kk/device", "/kk/host"]
 
 

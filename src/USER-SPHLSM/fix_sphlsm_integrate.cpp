@@ -128,15 +128,15 @@ void FixSPHLSMIntegrate::init()
 }
 
 /* ----------------------------------------------------------------------
-   setup forces are at x^n: they set the first time step
+   the first setup's forces (at x^0) set the first time step; later runs
+   and restarts keep the one the last corrector chose, so that a run split
+   in parts follows the same trajectory as in one piece
 ------------------------------------------------------------------------- */
 
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
-  if (phase == 0) {
-    compute_dt();
-    set_timestep(dt_full);
-  }
+  if (phase == 0 && dt_full <= 0.0) compute_dt();
+  if (dt_full > 0.0) set_timestep(dt_full);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -171,6 +171,7 @@ void FixSPHLSMIntegrate::end_of_step()
 
 void FixSPHLSMIntegrate::predictor()
 {
+  pair->sync_arrays_host();
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
@@ -210,6 +211,7 @@ void FixSPHLSMIntegrate::predictor()
 
 void FixSPHLSMIntegrate::corrector()
 {
+  pair->sync_arrays_host();
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
@@ -250,6 +252,19 @@ void FixSPHLSMIntegrate::compute_dt()
     dts[DT_STEP] = dt_full;
     return;
   }
+  double mine[2], all[2];
+  compute_dt_fluid(mine[0], mine[1]);
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MIN, world);
+  combine_dt(all[0], all[1]);
+}
+
+/* ----------------------------------------------------------------------
+   this rank's force (Eq. 23) and acoustic-viscous (Eq. 24) limits
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::compute_dt_fluid(double &dt_force, double &dt_acoustic)
+{
+  pair->sync_arrays_host();
   double **f = atom->f;
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
@@ -257,19 +272,23 @@ void FixSPHLSMIntegrate::compute_dt()
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
   const double h = pair->smoothing_length();
-
-  double mine[2] = {BIG, BIG};
+  dt_force = dt_acoustic = BIG;
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit) || !pair->is_fluid(type[i])) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double acc = sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / m;
-    mine[0] = MIN(mine[0], phys::sph_dt_force(h, acc));
-    mine[1] = MIN(mine[1], phys::sph_dt_acoustic(h, pair->soundspeed[i], pair->viscmax[i]));
+    dt_force = MIN(dt_force, phys::sph_dt_force(h, acc));
+    dt_acoustic = MIN(dt_acoustic, phys::sph_dt_acoustic(h, pair->soundspeed[i], pair->viscmax[i]));
   }
-  double all[2];
-  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MIN, world);
-  dts[DT_FORCE] = all[0];
-  dts[DT_ACOUSTIC] = all[1];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
+{
+  const double h = pair->smoothing_length();
+  dts[DT_FORCE] = dt_force;
+  dts[DT_ACOUSTIC] = dt_acoustic;
   const double nu = pair->kinematic_viscosity();
   dts[DT_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu / cfl : BIG;    // C times this is 0.125 h^2/nu
   dts[DT_SOLID] = BIG;

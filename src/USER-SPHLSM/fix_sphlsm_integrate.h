@@ -48,9 +48,11 @@ class FixSPHLSMIntegrate : public Fix {
   int irho, irho_n, iv_n;
   class PairSPHLSMFluid *pair;
 
-  void predictor();
-  void corrector();
-  void compute_dt();
+  virtual void predictor();
+  virtual void corrector();
+  virtual void compute_dt();
+  virtual void compute_dt_fluid(double &dt_force, double &dt_acoustic);
+  void combine_dt(double dt_force, double dt_acoustic);
   void set_timestep(double);
 };
 

@@ -102,16 +102,7 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
 
   comm_phase = 0;
   comm->forward_comm(this);
-  for (int i = 0; i < nall; i++) {
-    const int t = type[i];
-    if (fluid[t]) {
-      pressure[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]);
-      soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
-    } else
-      pressure[i] = soundspeed[i] = 0.0;
-    drho[i] = viscmax[i] = 0.0;
-    xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
-  }
+  eos_all(nall);
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -167,6 +158,26 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
     comm->reverse_comm(this);
   }
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   pressure and sound speed once per atom; sums zeroed
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::eos_all(int nall)
+{
+  const double *rho = atom->dvector[irho];
+  const int *type = atom->type;
+  for (int i = 0; i < nall; i++) {
+    const int t = type[i];
+    if (fluid[t]) {
+      pressure[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]);
+      soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
+    } else
+      pressure[i] = soundspeed[i] = 0.0;
+    drho[i] = viscmax[i] = 0.0;
+    xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -50,6 +50,7 @@ class PairSPHLSMFluid : public Pair {
   double smoothing_length() const { return params.h; }
   double kinematic_viscosity() const { return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0; }
   int rho_index() const { return irho; }
+  virtual void sync_arrays_host() {}    // Kokkos form: make the arrays above current on the host
 
  protected:
   SPHLSM_NS::phys::FluidParams<double> params;
@@ -62,6 +63,7 @@ class PairSPHLSMFluid : public Pair {
 
   void allocate();
   virtual void grow_arrays(int);
+  void eos_all(int nall);
 };
 
 }    // namespace LAMMPS_NS

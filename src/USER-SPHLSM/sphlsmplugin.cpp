@@ -17,6 +17,8 @@
 #ifdef LMP_KOKKOS
 #include "bond_sphlsm_spring_kokkos.h"
 #include "fix_sphlsm_solid_kokkos.h"
+#include "fix_sphlsm_integrate_kokkos.h"
+#include "pair_sphlsm_fluid_kokkos.h"
 #endif
 
 using namespace LAMMPS_NS;
@@ -96,6 +98,16 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.add("bond", "sphlsm/spring/kk", "SPH-LSM lattice spring model (Kokkos)", bond_dev, nullptr);
   r.add("bond", "sphlsm/spring/kk/device", "SPH-LSM lattice spring model (Kokkos, device)", bond_dev, nullptr);
   r.add("bond", "sphlsm/spring/kk/host", "SPH-LSM lattice spring model (Kokkos, host)", bond_host, nullptr);
+  auto *pair_dev = (lammpsplugin_factory1 *) &pair_creator<PairSPHLSMFluidKokkos<LMPDeviceType>, true>;
+  auto *pair_host = (lammpsplugin_factory1 *) &pair_creator<PairSPHLSMFluidKokkos<LMPHostType>, true>;
+  r.add("pair", "sphlsm/fluid/kk", "SPH-LSM fluid (Kokkos)", pair_dev, nullptr);
+  r.add("pair", "sphlsm/fluid/kk/device", "SPH-LSM fluid (Kokkos, device)", pair_dev, nullptr);
+  r.add("pair", "sphlsm/fluid/kk/host", "SPH-LSM fluid (Kokkos, host)", pair_host, nullptr);
+  auto *integ_dev = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMIntegrateKokkos<LMPDeviceType>, true>;
+  auto *integ_host = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMIntegrateKokkos<LMPHostType>, true>;
+  r.add("fix", "sphlsm/integrate/kk", "SPH-LSM integrator (Kokkos)", nullptr, integ_dev);
+  r.add("fix", "sphlsm/integrate/kk/device", "SPH-LSM integrator (Kokkos, device)", nullptr, integ_dev);
+  r.add("fix", "sphlsm/integrate/kk/host", "SPH-LSM integrator (Kokkos, host)", nullptr, integ_host);
   r.add("fix", "sphlsm/solid/kk", "SPH-LSM elastic body (Kokkos)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/device", "SPH-LSM elastic body (Kokkos, device)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/host", "SPH-LSM elastic body (Kokkos, host)", nullptr, fix_host);

@@ -1,0 +1,156 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Kokkos form of fix sphlsm/integrate: the same predictor and corrector
+   (sphlsm_physics.h) as device loops.
+------------------------------------------------------------------------- */
+
+#include "fix_sphlsm_integrate_kokkos.h"
+
+#include "atom_kokkos.h"
+#include "atom_masks.h"
+#include "error.h"
+#include "force.h"
+#include "pair_sphlsm_fluid_kokkos.h"
+
+#include "sphlsm_physics.h"
+
+using namespace LAMMPS_NS;
+using namespace SPHLSM_NS;
+
+static constexpr double BIG = 1.0e300;
+static constexpr uint64_t READ = X_MASK | V_MASK | F_MASK | TYPE_MASK | MASK_MASK | RMASS_MASK | DVECTOR_MASK | DARRAY_MASK;
+static constexpr uint64_t WRITTEN = X_MASK | V_MASK | DVECTOR_MASK | DARRAY_MASK;
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+FixSPHLSMIntegrateKokkos<DeviceType>::FixSPHLSMIntegrateKokkos(LAMMPS *lmp, int narg, char **arg) :
+    FixSPHLSMIntegrate(lmp, narg, arg), kpair(nullptr)
+{
+  kokkosable = 1;
+  atomKK = (AtomKokkos *) atom;
+  execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
+  datamask_read = READ;
+  datamask_modify = WRITTEN;
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
+{
+  FixSPHLSMIntegrate::init();
+  kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
+  if (!kpair)
+    error->all(FLERR, "Fix sphlsm/integrate/kk requires pair_style sphlsm/fluid/kk (run with -sf kk, or use the plain fix)");
+}
+
+/* ----------------------------------------------------------------------
+   PHASE 0: predictor, PHASE 1: corrector (see the plain fix for the equations)
+------------------------------------------------------------------------- */
+
+template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<DeviceType>::update()
+{
+  atomKK->sync(execution_space, READ);
+  auto x = atomKK->k_x.view<DeviceType>();
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto rmass = atomKK->k_rmass.view<DeviceType>();
+  auto mass = atomKK->k_mass.view<DeviceType>();
+  auto dvector = atomKK->k_dvector.view<DeviceType>();
+  auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
+  auto drho = kpair->d_drho;
+  auto xsph = kpair->d_xsph;
+  auto props = kpair->d_props;
+  const int ir = irho, irn = irho_n, rmass_flag = atom->rmass_flag, bit = groupbit;
+  const double dt = dt_full, dth = 0.5 * dt_full, eps_xsph = epsilon_xsph;
+
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    if (!(mask(i) & bit)) return;
+    const auto &p = props(type(i));
+    const bool has_rho = p.fluid != 0;    // fluid and boundary types
+    if (PHASE == 0) {
+      for (int d = 0; d < 3; d++) v_n(i, d) = v(i, d);
+      dvector(irn, i) = dvector(ir, i);
+      if (has_rho) dvector(ir, i) += dth * drho(i);
+    } else if (has_rho)
+      dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
+    if (p.boundary) {
+      if (dvector(ir, i) < p.rho0) dvector(ir, i) = p.rho0;    // DualSPHysics' DBC: no suction
+      return;
+    }
+    const double m = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
+    const double eps = (p.fluid && !p.boundary) ? eps_xsph : 0.0;
+    for (int d = 0; d < 3; d++) {
+      if (PHASE == 0) {
+        x(i, d) += dth * (v(i, d) + eps * xsph(i, d));
+        v(i, d) += dth * f(i, d) / m;
+      } else {
+        v(i, d) = v_n(i, d) + dt * f(i, d) / m;
+        x(i, d) += dth * (v(i, d) + eps * xsph(i, d));
+      }
+    }
+  });
+  atomKK->modified(execution_space, WRITTEN);
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::predictor()
+{
+  update<0>();
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::corrector()
+{
+  update<1>();
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+void FixSPHLSMIntegrateKokkos<DeviceType>::compute_dt_fluid(double &dt_force, double &dt_acoustic)
+{
+  atomKK->sync(execution_space, F_MASK | TYPE_MASK | MASK_MASK | RMASS_MASK);
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto rmass = atomKK->k_rmass.view<DeviceType>();
+  auto mass = atomKK->k_mass.view<DeviceType>();
+  auto cs = kpair->d_soundspeed;
+  auto vmax = kpair->d_viscmax;
+  auto props = kpair->d_props;
+  const int rmass_flag = atom->rmass_flag, bit = groupbit;
+  const double h = pair->smoothing_length();
+  dt_force = dt_acoustic = BIG;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
+      KOKKOS_LAMBDA(const int i, double &tf) {
+        const auto &p = props(type(i));
+        if (!(mask(i) & bit) || !p.fluid || p.boundary) return;
+        const double m = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
+        const double acc = sqrt(double(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1) + f(i, 2) * f(i, 2))) / m;
+        const double t = phys::sph_dt_force(h, acc);
+        tf = t < tf ? t : tf;
+      },
+      Kokkos::Min<double>(dt_force));
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
+      KOKKOS_LAMBDA(const int i, double &ta) {
+        const auto &p = props(type(i));
+        if (!(mask(i) & bit) || !p.fluid || p.boundary) return;
+        const double t = phys::sph_dt_acoustic(h, cs(i), vmax(i));
+        ta = t < ta ? t : ta;
+      },
+      Kokkos::Min<double>(dt_acoustic));
+}
+
+namespace LAMMPS_NS {
+template class FixSPHLSMIntegrateKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class FixSPHLSMIntegrateKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS

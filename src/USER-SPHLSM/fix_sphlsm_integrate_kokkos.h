@@ -1,0 +1,46 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sphlsm/integrate/kk,FixSPHLSMIntegrateKokkos<LMPDeviceType>);
+FixStyle(sphlsm/integrate/kk/device,FixSPHLSMIntegrateKokkos<LMPDeviceType>);
+FixStyle(sphlsm/integrate/kk/host,FixSPHLSMIntegrateKokkos<LMPHostType>);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPHLSM_INTEGRATE_KOKKOS_H
+#define LMP_FIX_SPHLSM_INTEGRATE_KOKKOS_H
+
+#include "fix_sphlsm_integrate.h"
+#include "kokkos_type.h"
+
+namespace LAMMPS_NS {
+
+template <class DeviceType> class PairSPHLSMFluidKokkos;
+
+/* ----------------------------------------------------------------------
+   The predictor, the corrector and the time-step reduction run on the
+   device, on the Kokkos pair's per-atom views; the step logic (phases,
+   criteria, MPI reduction) is the plain fix's.
+------------------------------------------------------------------------- */
+
+template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMIntegrate {
+ public:
+  FixSPHLSMIntegrateKokkos(class LAMMPS *, int, char **);
+  void init() override;
+
+ protected:
+  PairSPHLSMFluidKokkos<DeviceType> *kpair;
+  void predictor() override;
+  void corrector() override;
+  void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
+  template <int PHASE> void update();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

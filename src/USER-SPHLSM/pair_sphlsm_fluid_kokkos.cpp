@@ -1,0 +1,307 @@
+/* ----------------------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Kokkos form of pair style sphlsm/fluid: the same formulas
+   (sphlsm_physics.h), gathered per particle over a full neighbour list.
+------------------------------------------------------------------------- */
+
+#include "pair_sphlsm_fluid_kokkos.h"
+
+#include "atom_kokkos.h"
+#include "atom_masks.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "kokkos.h"
+#include "memory_kokkos.h"
+#include "neigh_list_kokkos.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+
+using namespace LAMMPS_NS;
+using namespace SPHLSM_NS;
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+PairSPHLSMFluidKokkos<DeviceType>::PairSPHLSMFluidKokkos(LAMMPS *lmp) :
+    PairSPHLSMFluid(lmp), nlocal(0), rmass_flag(0), first(0), irho_kk(-1), vflag_global_on(0), vflag_atom_on(0),
+    cutsq_kk(0.0)
+{
+  kokkosable = 1;
+  atomKK = (AtomKokkos *) atom;
+  execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
+  datamask_read = X_MASK | V_MASK | F_MASK | TYPE_MASK | RMASS_MASK | DVECTOR_MASK | VIRIAL_MASK;
+  datamask_modify = F_MASK | DVECTOR_MASK | VIRIAL_MASK;
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> PairSPHLSMFluidKokkos<DeviceType>::~PairSPHLSMFluidKokkos()
+{
+  if (copymode) return;
+  memoryKK->destroy_kokkos(k_drho, drho);
+  memoryKK->destroy_kokkos(k_xsph, xsph);
+  memoryKK->destroy_kokkos(k_viscmax, viscmax);
+  memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
+  memoryKK->destroy_kokkos(k_pressure, pressure);
+  memoryKK->destroy_kokkos(k_vatom, vatom);
+}
+
+/* ----------------------------------------------------------------------
+   the per-atom arrays are DualViews whose host side is the plain style's
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(int n)
+{
+  nmax = n;
+  memoryKK->destroy_kokkos(k_drho, drho);
+  memoryKK->destroy_kokkos(k_xsph, xsph);
+  memoryKK->destroy_kokkos(k_viscmax, viscmax);
+  memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
+  memoryKK->destroy_kokkos(k_pressure, pressure);
+  memoryKK->create_kokkos(k_drho, drho, nmax, "sphlsm/fluid:drho");
+  memoryKK->create_kokkos(k_xsph, xsph, nmax, "sphlsm/fluid:xsph");
+  memoryKK->create_kokkos(k_viscmax, viscmax, nmax, "sphlsm/fluid:viscmax");
+  memoryKK->create_kokkos(k_soundspeed, soundspeed, nmax, "sphlsm/fluid:soundspeed");
+  memoryKK->create_kokkos(k_pressure, pressure, nmax, "sphlsm/fluid:pressure");
+  d_drho = k_drho.template view<DeviceType>();
+  d_xsph = k_xsph.template view<DeviceType>();
+  d_viscmax = k_viscmax.template view<DeviceType>();
+  d_soundspeed = k_soundspeed.template view<DeviceType>();
+  d_pressure = k_pressure.template view<DeviceType>();
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
+{
+  PairSPHLSMFluid::init_style();
+  auto request = neighbor->find_request(this);
+  request->set_kokkos_host(std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>);
+  request->set_kokkos_device(std::is_same_v<DeviceType, LMPDeviceType>);
+  request->enable_full();    // gather: every particle sums its own neighbours
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::init_one(int i, int j)
+{
+  const double cut = PairSPHLSMFluid::init_one(i, j);
+  if (i == 1 && j == 1) {
+    // per-type table for the device (init_one runs for all i <= j after coeff and restart)
+    const int n = atom->ntypes + 1;
+    d_props = Kokkos::View<TypeProps *, DeviceType>("sphlsm/fluid:props", n);
+    auto h_props = Kokkos::create_mirror_view(d_props);
+    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], fluid[t], boundary[t]};
+    Kokkos::deep_copy(d_props, h_props);
+  }
+  return cut;
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
+{
+  ev_init(eflag_in, vflag_in, 0);
+  no_virial_fdotr_compute = 1;    // full list: virial from the pair terms
+  if (vflag_atom) {
+    if ((int) k_vatom.extent(0) < maxvatom) {
+      memoryKK->destroy_kokkos(k_vatom, vatom);
+      memoryKK->create_kokkos(k_vatom, vatom, maxvatom, "sphlsm/fluid:vatom");
+      d_vatom = k_vatom.template view<DeviceType>();
+    } else
+      Kokkos::deep_copy(d_vatom, 0.0);
+  }
+
+  if (atom->nmax > nmax) grow_arrays(atom->nmax);
+  atomKK->sync(execution_space, datamask_read);
+  x = atomKK->k_x.view<DeviceType>();
+  v = atomKK->k_v.view<DeviceType>();
+  f = atomKK->k_f.view<DeviceType>();
+  type = atomKK->k_type.view<DeviceType>();
+  rmass = atomKK->k_rmass.view<DeviceType>();
+  mass = atomKK->k_mass.view<DeviceType>();
+  nlocal = atom->nlocal;
+  rmass_flag = atom->rmass_flag;
+  irho_kk = irho;
+  cutsq_kk = 4.0 * params.h * params.h;
+  vflag_global_on = vflag_global;
+  vflag_atom_on = vflag_atom;
+
+  // densities of the ghosts (device path of the forward comm)
+  comm->forward_comm(this);
+  atomKK->sync(execution_space, DVECTOR_MASK);
+  dvector = atomKK->k_dvector.view<DeviceType>();
+
+  auto k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  d_neighbors = k_list->d_neighbors;
+  d_ilist = k_list->d_ilist;
+  d_numneigh = k_list->d_numneigh;
+  const int inum = list->inum;
+
+  copymode = 1;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
+  EV_FLOAT ev;
+  if (evflag)
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1>>(0, inum), *this, ev);
+  else
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0>>(0, inum), *this, ev);
+  copymode = 0;
+
+  if (vflag_global)
+    for (int k = 0; k < 6; k++) virial[k] += ev.v[k];
+  if (vflag_atom) {
+    k_vatom.template modify<DeviceType>();
+    k_vatom.sync_host();
+  }
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_pressure}) dv->template modify<DeviceType>();
+  k_xsph.template modify<DeviceType>();
+  atomKK->modified(execution_space, F_MASK);
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_host()
+{
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_pressure}) dv->sync_host();
+  k_xsph.sync_host();
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidEOS, const int &i) const
+{
+  const TypeProps &p = d_props(type(i));
+  const double rho = dvector(irho_kk, i);
+  d_pressure(i) = p.fluid ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) : 0.0;
+  d_soundspeed(i) = p.fluid ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   particle i and all its neighbours (full list)
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int EVFLAG>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidForce<EVFLAG>,
+                                                                        const int &ii, EV_FLOAT &ev) const
+{
+  const int i = d_ilist(ii);
+  const int itype = type(i);
+  const TypeProps &pi = d_props(itype);
+  double fx = 0.0, fy = 0.0, fz = 0.0, drho_i = 0.0, vmax = 0.0, xs[3] = {0.0, 0.0, 0.0};
+  if (pi.fluid) {
+    const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_pressure(i), d_soundspeed(i),
+                                           rmass_flag ? double(rmass(i)) : double(mass(itype)), v(i, 0), v(i, 1),
+                                           v(i, 2)};
+    const int jnum = d_numneigh(i);
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = d_neighbors(i, jj) & NEIGHMASK;
+      const int jtype = type(j);
+      const TypeProps &pj = d_props(jtype);
+      if (!pj.fluid || (pi.boundary && pj.boundary)) continue;
+      const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq_kk) continue;
+      const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_pressure(j), d_soundspeed(j),
+                                             rmass_flag ? double(rmass(j)) : double(mass(jtype)), v(j, 0),
+                                             v(j, 1), v(j, 2)};
+      const auto out = phys::sph_fluid_pair(params, a, b, delx, dely, delz, rsq);
+      fx += out.fx;
+      fy += out.fy;
+      fz += out.fz;
+      drho_i += out.drho_a;
+      const double wb = phys::sph_xsph_weight(b.mass, a.rho, b.rho, out.w);
+      xs[0] += wb * (b.vx - a.vx);
+      xs[1] += wb * (b.vy - a.vy);
+      xs[2] += wb * (b.vz - a.vz);
+      vmax = out.visc_rate > vmax ? out.visc_rate : vmax;
+      if (EVFLAG) {
+        const double vv[6] = {0.5 * delx * out.fx, 0.5 * dely * out.fy, 0.5 * delz * out.fz,
+                              0.5 * delx * out.fy, 0.5 * delx * out.fz, 0.5 * dely * out.fz};
+        for (int k = 0; k < 6; k++) {
+          if (vflag_global_on) ev.v[k] += vv[k];
+          if (vflag_atom_on) d_vatom(i, k) += vv[k];
+        }
+      }
+    }
+  }
+  f(i, 0) += fx;
+  f(i, 1) += fy;
+  f(i, 2) += fz;
+  d_drho(i) = drho_i;
+  d_viscmax(i) = vmax;
+  for (int d = 0; d < 3; d++) d_xsph(i, d) = xs[d];
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+int PairSPHLSMFluidKokkos<DeviceType>::pack_forward_comm_kokkos(int n, DAT::tdual_int_1d k_sendlist,
+                                                               DAT::tdual_double_1d &buf, int, int *)
+{
+  atomKK->sync(execution_space, DVECTOR_MASK);
+  dvector = atomKK->k_dvector.view<DeviceType>();
+  irho_kk = irho;
+  d_sendlist = k_sendlist.view<DeviceType>();
+  v_buf = buf.view<DeviceType>();
+  copymode = 1;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidPackForward>(0, n), *this);
+  copymode = 0;
+  return n;
+}
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidPackForward,
+                                                                        const int &i) const
+{
+  v_buf(i) = dvector(irho_kk, d_sendlist(i));
+}
+
+template <class DeviceType>
+void PairSPHLSMFluidKokkos<DeviceType>::unpack_forward_comm_kokkos(int n, int first_in, DAT::tdual_double_1d &buf)
+{
+  first = first_in;
+  v_buf = buf.view<DeviceType>();
+  dvector = atomKK->k_dvector.view<DeviceType>();
+  copymode = 1;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidUnpackForward>(0, n), *this);
+  copymode = 0;
+  atomKK->modified(execution_space, DVECTOR_MASK);
+}
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidUnpackForward,
+                                                                        const int &i) const
+{
+  dvector(irho_kk, i + first) = v_buf(i);
+}
+
+/* ----------------------------------------------------------------------
+   host path of the forward comm (legacy comm): through atom->dvector
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+int PairSPHLSMFluidKokkos<DeviceType>::pack_forward_comm(int n, int *list_in, double *buf, int pbc_flag, int *pbc)
+{
+  atomKK->sync(Host, DVECTOR_MASK);
+  return PairSPHLSMFluid::pack_forward_comm(n, list_in, buf, pbc_flag, pbc);
+}
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::unpack_forward_comm(int n, int first_in, double *buf)
+{
+  PairSPHLSMFluid::unpack_forward_comm(n, first_in, buf);
+  atomKK->modified(Host, DVECTOR_MASK);
+}
+
+namespace LAMMPS_NS {
+template class PairSPHLSMFluidKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class PairSPHLSMFluidKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS

@@ -1,0 +1,100 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sphlsm/fluid/kk,PairSPHLSMFluidKokkos<LMPDeviceType>);
+PairStyle(sphlsm/fluid/kk/device,PairSPHLSMFluidKokkos<LMPDeviceType>);
+PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPHLSM_FLUID_KOKKOS_H
+#define LMP_PAIR_SPHLSM_FLUID_KOKKOS_H
+
+#include "kokkos_base.h"
+#include "kokkos_type.h"
+#include "pair_sphlsm_fluid.h"
+
+namespace LAMMPS_NS {
+
+struct TagSPHLSMFluidEOS {};
+template <int EVFLAG> struct TagSPHLSMFluidForce {};
+struct TagSPHLSMFluidPackForward {};
+struct TagSPHLSMFluidUnpackForward {};
+
+/* ----------------------------------------------------------------------
+   One pass over a full neighbour list: every particle gathers its own
+   force, density rate, XSPH sum and time-step term, so nothing is written
+   with atomics and the result does not depend on thread scheduling (each
+   pair is evaluated from both sides).  The density of ghosts is exchanged
+   on the device before the pass.
+------------------------------------------------------------------------- */
+
+template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public KokkosBase {
+ public:
+  typedef DeviceType device_type;
+  typedef ArrayTypes<DeviceType> AT;
+  typedef EV_FLOAT value_type;
+
+  struct TypeProps {
+    double rho0, c0, gamma;
+    int fluid, boundary;
+  };
+
+  PairSPHLSMFluidKokkos(class LAMMPS *);
+  ~PairSPHLSMFluidKokkos() override;
+  void compute(int, int) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void sync_arrays_host() override;
+  int pack_forward_comm_kokkos(int, DAT::tdual_int_1d, DAT::tdual_double_1d &, int, int *) override;
+  void unpack_forward_comm_kokkos(int, int, DAT::tdual_double_1d &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
+  template <int EVFLAG>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG>, const int &, EV_FLOAT &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
+
+  // device views fix sphlsm/integrate/kk reads
+  typedef Kokkos::DualView<double *, Kokkos::LayoutRight, DeviceType> tdual_scalar;
+  typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
+  tdual_scalar k_drho, k_viscmax, k_soundspeed, k_pressure;
+  tdual_vec3 k_xsph;
+  typename tdual_scalar::t_dev d_drho, d_viscmax, d_soundspeed, d_pressure;
+  typename tdual_vec3::t_dev d_xsph;
+  Kokkos::View<TypeProps *, DeviceType> d_props;
+
+ protected:
+  typename AT::t_kkfloat_1d_3_lr_randomread x;
+  typename AT::t_kkfloat_1d_3_randomread v;
+  typename AT::t_kkacc_1d_3 f;
+  typename AT::t_int_1d_randomread type;
+  typename AT::t_kkfloat_1d_randomread rmass;
+  typename AT::t_kkfloat_1d_randomread mass;
+  typename AT::t_kkfloat_2d dvector;
+  typename AT::t_neighbors_2d d_neighbors;
+  typename AT::t_int_1d_randomread d_ilist;
+  typename AT::t_int_1d_randomread d_numneigh;
+  typename AT::t_int_1d d_sendlist;
+  typename AT::t_double_1d_um v_buf;
+
+  int nlocal, rmass_flag, first, irho_kk;
+  int vflag_global_on, vflag_atom_on;
+  double cutsq_kk;
+  typedef Kokkos::DualView<double *[6], Kokkos::LayoutRight, DeviceType> tdual_virial;
+  tdual_virial k_vatom;
+  typename tdual_virial::t_dev d_vatom;
+
+  void grow_arrays(int) override;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

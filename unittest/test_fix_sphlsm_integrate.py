@@ -1,0 +1,110 @@
+"""fix sphlsm/integrate: the symplectic predictor-corrector (two LAMMPS steps
+of dt/2 per step), exact free fall, variable time step, plain vs /kk vs 2
+ranks on a collapsing water column, restart in the middle of a step, and
+bad input."""
+
+import numpy as np
+import pytest
+
+import harness
+from sphlsm import fluid
+
+DP = 0.02
+
+
+def column(dim=2, extra=()):
+    """A water column (a x 2a) collapsing in a tank, short run."""
+    cmds, info = fluid.tank(0.4, 0.2, 0.3, DP, dim=dim, pair_args="delta 0.1")
+    cmds = [c.replace("region water block 0 0.4", "region water block 0 0.1") for c in cmds]
+    down = "0 -1 0" if dim == 2 else "0 0 -1"
+    cmds += [f"fix gravity water gravity 9.81 vector {down}", "fix sph all sphlsm/integrate xsph 0.5",
+             "variable dtsph equal f_sph", "variable dtf equal f_sph[2]", "variable dtc equal f_sph[3]",
+             "variable dtn equal dt"] + list(extra)
+    return cmds, info
+
+
+def test_free_fall_is_exact(mode):
+    """One particle, no neighbours, gravity: the scheme is exact for constant
+    acceleration, x = x0 + v0 t + g t^2 / 2, at every full step."""
+    cmds = ["units si", "dimension 3", "boundary f f f", "atom_style atomic", "atom_modify map array",
+            "region box block -1 1 -1 1 -1 1 units box", "create_box 1 box",
+            "create_atoms 1 single 0.1 0.2 0.3 units box", "mass 1 0.001", "fix rho all property/atom d_rho",
+            "set atom 1 d_rho 1000", "velocity all set 0.5 -0.25 0.75 units box",
+            "pair_style sphlsm/fluid 0.01", "pair_coeff * * 1000 20", "comm_modify vel yes",
+            "fix g all gravity 9.81 vector 0 0 -1", "fix sph all sphlsm/integrate dt 1e-3", "run 20"]
+    res = harness.run(mode, cmds, atoms=["x", "v"]).check()
+    t = 10 * 1e-3                     # 20 LAMMPS steps = 10 symplectic steps
+    want = np.array([0.1 + 0.5 * t, 0.2 - 0.25 * t, 0.3 + 0.75 * t - 0.5 * 9.81 * t * t])
+    assert res["x"][0] == pytest.approx(want, rel=1e-13, abs=1e-15)
+    assert res["v"][0] == pytest.approx([0.5, -0.25, 0.75 - 9.81 * t], rel=1e-13)
+
+
+def test_time_step_criteria(mode):
+    cmds, info = column(dim=2)
+    res = harness.run(mode, cmds + ["run 10"], variables=["dtsph", "dtf", "dtc", "dtn"]).check()
+    v = res.variables
+    h = info["h"]
+    assert v["dtn"] == pytest.approx(0.5 * v["dtsph"], rel=1e-15)          # LAMMPS' step is half of it
+    assert v["dtsph"] == pytest.approx(0.2 * min(v["dtf"], v["dtc"], 0.125 * h * h / 1e-6 / 0.2), rel=1e-12)
+    assert v["dtc"] <= h / info["c0"] * (1 + 1e-12)                         # c_s >= c0 when compressed
+
+
+@pytest.fixture(scope="module")
+def column_plain():
+    cmds, _ = column(dim=2)
+    return harness.run("plain", cmds + ["run 300"], atoms=["x", "v", "d_rho"]).check()
+
+
+def test_modes_agree_on_a_collapsing_column(mode, column_plain):
+    cmds, _ = column(dim=2)
+    res = column_plain if mode == "plain" else harness.run(mode, cmds + ["run 300"], atoms=["x", "v", "d_rho"]).check()
+    ref = column_plain
+    assert np.abs(res["x"] - ref["x"]).max() <= 1e-9 * DP
+    assert np.abs(res["d_rho"] - ref["d_rho"]).max() <= 1e-9 * 1000
+    assert np.abs(ref["v"]).max() > 0.1    # it moved
+
+
+@pytest.mark.parametrize("split", [150, 151])
+def test_restart_continues_exactly(tmp_path, split):
+    """A restart after a full step (150) or in the middle of one (151: the
+    predictor's state rho^n, v^n travels in the restart file) continues the
+    same trajectory."""
+    cmds, _ = column(dim=2)
+    whole = harness.run("plain", cmds + ["run 300"], atoms=["x", "d_rho"]).check()
+    harness.run("plain", cmds + [f"run {split}", f"write_restart {tmp_path}/c.restart"]).check()
+    again = ["atom_modify map array", f"read_restart {tmp_path}/c.restart", "fix rho all property/atom d_rho ghost yes",
+             "comm_modify vel yes", "group water type 1", "fix gravity water gravity 9.81 vector 0 -1 0",
+             "fix sph all sphlsm/integrate xsph 0.5", f"run {300 - split}"]
+    res = harness.run("plain", again, atoms=["x", "d_rho"]).check()
+    assert np.abs(res["x"] - whole["x"]).max() <= 1e-12 * DP
+    assert np.abs(res["d_rho"] - whole["d_rho"]).max() <= 1e-10
+
+
+@pytest.mark.parametrize("keyword, message", [
+    ("xsph 2", "xsph epsilon must be in [0, 1], got 2"),
+    ("cfl 0", "cfl must be in (0, 1], got 0"),
+    ("dt -1", "dt must be auto or > 0, got -1"),
+    ("dtmin 1 dtmax 0.1", "dtmin 1 is larger than dtmax 0.1"),
+    ("speed 3", "Unknown fix sphlsm/integrate keyword speed"),
+])
+def test_bad_input(keyword, message):
+    cmds, _ = column(dim=2)
+    cmds = [c if not c.startswith("fix sph all") else f"fix sph all sphlsm/integrate {keyword}" for c in cmds]
+    res = harness.run("plain", cmds + ["run 0"])
+    assert res.error is not None and message in res.error, res.error
+
+
+def test_time_step_collapse_is_an_error():
+    cmds, _ = column(dim=2)
+    cmds = [c if not c.startswith("fix sph all") else "fix sph all sphlsm/integrate dtmin 1.0" for c in cmds]
+    res = harness.run("plain", cmds + ["run 0"])
+    assert "the time step collapsed" in res.error
+
+
+def test_needs_the_fluid_pair():
+    cmds, _ = column(dim=2)
+    cmds = [c.replace("pair_style sphlsm/fluid", "pair_style zero 0.05 #") if c.startswith("pair_style") else c
+            for c in cmds]
+    cmds = [c if not c.startswith("pair_coeff") else "pair_coeff * *" for c in cmds]
+    res = harness.run("plain", cmds + ["run 0"])
+    assert "requires pair_style sphlsm/fluid" in res.error
