@@ -29,6 +29,10 @@ CASES = {
                    "examples/poiseuille/poiseuille.py",
                    ["--n", "20", "40"],
                    ["--n", "10", "20", "40", "80"]),
+    "dambreak2d": ("2-D dam break on a dry floor: water front vs Martin & Moyce (1952)",
+                   "examples/dambreak2d/dambreak2d.py",
+                   ["--n", "20"],
+                   ["--n", "20", "40", "80", "--plots"]),
 }
 
 

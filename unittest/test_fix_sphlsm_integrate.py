@@ -14,8 +14,7 @@ DP = 0.02
 
 def column(dim=2, extra=()):
     """A water column (a x 2a) collapsing in a tank, short run."""
-    cmds, info = fluid.tank(0.4, 0.2, 0.3, DP, dim=dim, pair_args="delta 0.1")
-    cmds = [c.replace("region water block 0 0.4", "region water block 0 0.1") for c in cmds]
+    cmds, info = fluid.tank(0.4, 0.2, 0.3, DP, dim=dim, pair_args="delta 0.1", water_width=0.1)
     down = "0 -1 0" if dim == 2 else "0 0 -1"
     cmds += [f"fix gravity water gravity 9.81 vector {down}", "fix sph all sphlsm/integrate xsph 0.5",
              "variable dtsph equal f_sph", "variable dtf equal f_sph[2]", "variable dtc equal f_sph[3]",

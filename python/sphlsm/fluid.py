@@ -39,9 +39,10 @@ def box(n, dp, dim=3, periodic=True, rho0=1000.0, c0=20.0, h=None, extra_types=0
 
 
 def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0, g=9.81, c0=None, h=None,
-         viscosity="laminar 1e-6", pair_args="", atom_style="atomic"):
+         viscosity="laminar 1e-6", pair_args="", atom_style="atomic", water_width=None):
     """Commands for water of depth `depth` in a tank `width` wide (x) and
-    `height` high (z), with walls and a floor of boundary particles (type 2,
+    `height` high (z) (the water only `water_width` wide against the wall at
+    x = 0 if given: a dam break), with walls and a floor of boundary particles (type 2,
     DualSPHysics' dynamic boundaries), periodic along y over `length` in 3-D.
     Water and boundary particles start in hydrostatic equilibrium:
     rho = rho0 (1 + rho0 g max(H - z, 0)/B)^(1/gamma).
@@ -52,16 +53,17 @@ def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0,
     gamma = 7.0
     B = c0 * c0 * rho0 / gamma
     wall = layers * dp
+    ww = water_width or width
     zaxis = "z" if dim == 3 else "y"
     if dim == 3:
         length = length or 4 * dp
         box = f"region box block {-wall} {width + wall} 0 {length} {-wall} {height} units box"
-        water = f"region water block 0 {width} 0 {length} 0 {depth} units box"
+        water = f"region water block 0 {ww} 0 {length} 0 {depth} units box"
         inside = f"region walls block 0 {width} INF INF 0 INF side out units box"
         bnd = "f p f"
     else:
         box = f"region box block {-wall} {width + wall} {-wall} {height} -0.5 0.5 units box"
-        water = f"region water block 0 {width} 0 {depth} -0.5 0.5 units box"
+        water = f"region water block 0 {ww} 0 {depth} -0.5 0.5 units box"
         inside = f"region walls block 0 {width} 0 INF INF INF side out units box"
         bnd = "f f p"
     cmds = [
@@ -71,7 +73,7 @@ def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0,
         "create_atoms 2 region walls", f"mass * {rho0 * dp ** dim}",
         "fix rho all property/atom d_rho ghost yes",
         # fluid and boundary particles alike (as DualSPHysics does), rho0 above the water
-        f"variable rho0 atom {rho0}*(1+{rho0 * g}*({depth}-{zaxis})*({zaxis}<{depth})/{B})^(1/{gamma})",
+        f"variable rho0 atom {rho0}*(1+{rho0 * g}*({depth}-{zaxis})*({zaxis}<{depth})*(x<{ww})/{B})^(1/{gamma})",
         "set group all d_rho v_rho0",
         "reset_atoms id sort yes",
         f"pair_style sphlsm/fluid {h!r} viscosity {viscosity} {pair_args}".rstrip(),

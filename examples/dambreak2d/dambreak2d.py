@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""2-D dam break on a dry floor against Martin & Moyce (1952).
+
+    python3 dambreak2d.py [--n 20 40] [--mode plain|kk] [--out DIR] [--plots]
+
+A water column a = 0.1 m wide and 2a high against the left wall of a tank
+5a long collapses under gravity.  The front position Z = x/a (x measured
+from the wall to the foremost particle's edge, particles within 2 dp of the
+floor) is compared with the measured (T, Z), T = t sqrt(2 g / a).  n
+particles across the column (dp = a/n); artificial viscosity alpha = 0.01
+and delta-SPH 0.1 (DualSPHysics' usual dam-break choice), XSPH 0.5, Wendland
+kernel, c0 = 10 sqrt(2 g a).  Tolerance per point: 10 % (stated a priori;
+the experiment's gate release delays the early front, SPH usually leads).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from sphlsm import fluid  # noqa: E402
+
+A, G = 0.1, 9.81
+MARTIN_MOYCE = [(0.41, 1.11), (0.84, 1.23), (1.19, 1.44), (1.43, 1.67), (1.63, 1.89), (1.82, 2.11), (1.97, 2.33),
+                (2.20, 2.56), (2.32, 2.78), (2.50, 3.00), (2.64, 3.22), (2.82, 3.44), (2.96, 3.67)]
+
+
+def front(lmp, dp):
+    n = lmp.get_natoms()
+    x = np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3)
+    t = np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n)
+    low = (t == 1) & (x[:, 1] < 2 * dp)
+    return (x[low, 0].max() + 0.5 * dp) / A
+
+
+def run(n, mode="plain"):
+    from lammps import lammps
+    dp = A / n
+    c0 = 10 * math.sqrt(2 * G * A)
+    cmds, info = fluid.tank(5 * A, 2 * A, 2.5 * A, dp, dim=2, c0=c0, g=G, viscosity="artificial 0.01",
+                            pair_args="delta 0.1", water_width=A)
+    cmds += ["fix gravity water gravity 9.81 vector 0 -1 0", "fix sph all sphlsm/integrate xsph 0.5",
+             "fix 2d all enforce2d", "thermo 1000", "run 0"]
+    args = ["-nocite", "-log", "none", "-screen", "none"]
+    if mode == "kk":
+        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
+    lmp = lammps(cmdargs=args)
+    lmp.commands_list(cmds)
+    scale = math.sqrt(2 * G / A)
+    t0, steps, rows = time.perf_counter(), 0, []
+    for T, Zref in MARTIN_MOYCE:
+        while lmp.get_thermo("time") * scale < T:
+            lmp.command(f"run 20 pre {'no' if steps else 'yes'} post no")
+            steps += 20
+        Z = front(lmp, dp)
+        rows.append({"T": T, "T_sim": lmp.get_thermo("time") * scale, "Z": Z, "Z_ref": Zref, "error": Z / Zref - 1})
+    wall = time.perf_counter() - t0
+    natoms = lmp.get_natoms()
+    lmp.close()
+    return {"n": n, "dp": dp, "rows": rows, "steps": steps, "wall_s": wall, "particles": natoms}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, nargs="+", default=[20])
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--out")
+    a = ap.parse_args(argv)
+    runs, metrics = [], []
+    for n in a.n:
+        r = run(n, a.mode)
+        runs.append(r)
+        for row in r["rows"]:
+            metrics.append({"name": f"front_n{n}_T{row['T']:.2f}", "value": row["Z"], "reference": row["Z_ref"],
+                            "error": row["error"], "tolerance": 0.10, "pass": abs(row["error"]) <= 0.10})
+        print(f"n = {n} across (dp = {r['dp']:.4g} m, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s):")
+        for row in r["rows"]:
+            print(f"  T = {row['T']:.2f}  Z = {row['Z']:.3f}  Martin & Moyce {row['Z_ref']:.2f}  {100 * row['error']:+.1f} %")
+    summary = {"case": "dambreak2d", "particles": max(r["particles"] for r in runs),
+               "steps": sum(r["steps"] for r in runs), "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
+               "notes": "front = foremost particle within 2 dp of the floor plus dp/2; steps are LAMMPS half steps"}
+    if a.out:
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(summary, indent=2))
+        if a.plots:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+            fig, ax = plt.subplots(figsize=(5, 4))
+            ax.plot(*zip(*MARTIN_MOYCE), "ks", label="Martin & Moyce (1952)")
+            for r in runs:
+                ax.plot([x["T_sim"] for x in r["rows"]], [x["Z"] for x in r["rows"]], "o-", label=f"SPH-LSM, {r['n']} across")
+            ax.set_xlabel("T = t sqrt(2g/a)")
+            ax.set_ylabel("Z = x/a")
+            ax.legend()
+            fig.tight_layout()
+            fig.savefig(out / "dambreak2d_front.png", dpi=120)
+    return summary
+
+
+if __name__ == "__main__":
+    main()
