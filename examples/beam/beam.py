@@ -204,8 +204,8 @@ def main(argv=None):
     if a.out:
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(summary, indent=2))
-        (out / "beam.json").write_text(json.dumps(runs, indent=1))
+        (out / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
+        (out / "beam.json").write_text(json.dumps(runs, indent=1, default=lambda o: o.item()))
         if a.plots:
             plots(runs, out)
     return summary, runs

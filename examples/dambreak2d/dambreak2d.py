@@ -91,7 +91,7 @@ def main(argv=None):
     if a.out:
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(summary, indent=2))
+        (out / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
         if a.plots:
             import matplotlib
             matplotlib.use("Agg")

@@ -104,7 +104,7 @@ def main(argv=None):
                "notes": "errors are fractions (pressure) and particle spacings (surface); steps are LAMMPS half steps"}
     if a.out:
         Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2))
+        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
     return summary
 
 

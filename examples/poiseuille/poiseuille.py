@@ -123,7 +123,7 @@ def main(argv=None):
                "notes": "tolerance 3 % at n >= 80 across, 10 % coarser; steps are LAMMPS half steps"}
     if a.out:
         Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2))
+        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
     return summary
 
 
