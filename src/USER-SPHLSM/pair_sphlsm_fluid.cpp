@@ -87,22 +87,40 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
 
   if (atom->nmax > nmax) grow_arrays(atom->nmax);
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double *rho = atom->dvector[irho];
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int newton_pair = force->newton_pair;
+  const int nall = atom->nlocal + atom->nghost;
 
   // densities of ghosts, then pressure and sound speed once per atom
 
   comm_phase = 0;
   comm->forward_comm(this);
   eos_all(nall);
+
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff) {
+    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value>();
+  });
+
+  if (force->newton_pair) {
+    comm_phase = 1;
+    comm->reverse_comm(this);
+  }
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   the pair loop of one compiled variant (kernel, viscosity, diffusion)
+------------------------------------------------------------------------- */
+
+template <int KERNEL, int VISC, int DIFF> void PairSPHLSMFluid::compute_pairs()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const double *rho = atom->dvector[irho];
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -127,7 +145,7 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
       if (rsq >= cutsq[itype][jtype]) continue;
       const phys::FluidParticle<double> b = {rho[j], pressure[j], soundspeed[j], rmass ? rmass[j] : mass[jtype],
                                              v[j][0], v[j][1], v[j][2]};
-      const auto out = phys::sph_fluid_pair(params, a, b, delx, dely, delz, rsq);
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF>(params, a, b, delx, dely, delz, rsq);
 
       f[i][0] += out.fx;
       f[i][1] += out.fy;
@@ -153,11 +171,6 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
     }
   }
 
-  if (newton_pair) {
-    comm_phase = 1;
-    comm->reverse_comm(this);
-  }
-  if (vflag_fdotr) virial_fdotr_compute();
 }
 
 /* ----------------------------------------------------------------------

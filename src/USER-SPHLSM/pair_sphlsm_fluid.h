@@ -64,6 +64,7 @@ class PairSPHLSMFluid : public Pair {
   void allocate();
   virtual void grow_arrays(int);
   void eos_all(int nall);
+  template <int KERNEL, int VISC, int DIFF> void compute_pairs();
 };
 
 }    // namespace LAMMPS_NS

@@ -146,10 +146,13 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   copymode = 1;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
   EV_FLOAT ev;
-  if (evflag)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1>>(0, inum), *this, ev);
-  else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0>>(0, inum), *this, ev);
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff) {
+    constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
+    if (evflag)
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D>>(0, inum), *this, ev);
+    else
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D>>(0, inum), *this, ev);
+  });
   copymode = 0;
 
   if (vflag_global)
@@ -187,9 +190,9 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG>
-KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidForce<EVFLAG>,
-                                                                        const int &ii, EV_FLOAT &ev) const
+template <int EVFLAG, int KERNEL, int VISC, int DIFF>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
+    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF>, const int &ii, EV_FLOAT &ev) const
 {
   const int i = d_ilist(ii);
   const int itype = type(i);
@@ -211,7 +214,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
       const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_pressure(j), d_soundspeed(j),
                                              rmass_flag ? double(rmass(j)) : double(mass(jtype)), v(j, 0),
                                              v(j, 1), v(j, 2)};
-      const auto out = phys::sph_fluid_pair(params, a, b, delx, dely, delz, rsq);
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF>(params, a, b, delx, dely, delz, rsq);
       fx += out.fx;
       fy += out.fy;
       fz += out.fz;

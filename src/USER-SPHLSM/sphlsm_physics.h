@@ -341,12 +341,14 @@ namespace phys {
   /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a)
   ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del.
   /// Forces are equal and opposite; mass and momentum are conserved.
-  template <class T>
+  /// KERNEL, VISC and DIFF are compile-time copies of prm.kernel, prm.viscosity
+  /// and prm.diffusion: a term a scene does not use is not in its loop.
+  template <class T, int KERNEL, int VISC, int DIFF>
   SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
                                                const FluidParticle<T> &b, T delx, T dely, T delz, T rsq)
   {
     const T r = sqrt(rsq);
-    const auto k = sph_kernel(prm.kernel, prm.dim, r, prm.h);
+    const auto k = sph_kernel(KERNEL, prm.dim, r, prm.h);
     const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
     const T vr = dvx * delx + dvy * dely + dvz * delz;    // v_ab . r_ab
     const T rdw = k.fac * rsq;                             // r_ab . grad_a W_ab
@@ -354,12 +356,12 @@ namespace phys {
     // pressure (and artificial viscosity) act along grad W
     T coef = -a.mass * b.mass * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));
     const T mu = prm.h * vr / (rsq + prm.eta2);
-    if (prm.viscosity == VISC_ARTIFICIAL && vr < T(0))
+    if (VISC == VISC_ARTIFICIAL && vr < T(0))
       coef += a.mass * b.mass * prm.alpha * T(0.5) * (a.cs + b.cs) * mu / (T(0.5) * (a.rho + b.rho));
     out.fx = coef * k.fac * delx;
     out.fy = coef * k.fac * dely;
     out.fz = coef * k.fac * delz;
-    if (prm.viscosity == VISC_LAMINAR) {
+    if (VISC == VISC_LAMINAR) {
       const T lam = a.mass * b.mass * T(4) * prm.nu0 * rdw / ((a.rho + b.rho) * (rsq + prm.eta2));
       out.fx += lam * dvx;
       out.fy += lam * dvy;
@@ -368,7 +370,7 @@ namespace phys {
     const T vdw = vr * k.fac;    // v_ab . grad_a W_ab (= v_ba . grad_b W_ba)
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
-    if (prm.diffusion == DIFF_MOLTENI) {
+    if (DIFF == DIFF_MOLTENI) {
       const T d = T(2) * prm.delta * prm.h * T(0.5) * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) / (rsq + prm.eta2);
       out.drho_a += d * b.mass / b.rho;
       out.drho_b -= d * a.mass / a.rho;
@@ -376,6 +378,27 @@ namespace phys {
     out.w = k.w;
     out.visc_rate = fabs(mu);
     return out;
+  }
+
+  template <int V> struct IntC {
+    static constexpr int value = V;
+  };
+
+  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>) for the variant prm selects:
+  /// the one switch between run-time settings and compiled variants.
+  template <class T, class F> inline void sph_dispatch(const FluidParams<T> &prm, F &&f)
+  {
+    auto visc_diff = [&](auto kernel) {
+      auto diff = [&](auto visc) {
+        if (prm.diffusion == DIFF_MOLTENI) f(kernel, visc, IntC<DIFF_MOLTENI>());
+        else f(kernel, visc, IntC<DIFF_NONE>());
+      };
+      if (prm.viscosity == VISC_LAMINAR) diff(IntC<VISC_LAMINAR>());
+      else if (prm.viscosity == VISC_ARTIFICIAL) diff(IntC<VISC_ARTIFICIAL>());
+      else diff(IntC<VISC_NONE>());
+    };
+    if (prm.kernel == KERNEL_CUBIC) visc_diff(IntC<KERNEL_CUBIC>());
+    else visc_diff(IntC<KERNEL_WENDLAND>());
   }
 
   /// XSPH contribution of b to the velocity correction of a (Monaghan 1989):
