@@ -18,6 +18,8 @@ from registry import ROOT
 BENCHES = {
     "lsm_throughput": ("LSM connections/s vs bond_style harmonic (plain, 2 ranks, kk 2 threads)",
                        "bench/lsm_throughput.py"),
+    "fluid": ("WCSPH pairs/s and particle-steps/s vs pair_style sph/taitwater; cost of each term; scaling",
+              "bench/fluid.py"),
 }
 
 

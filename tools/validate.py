@@ -33,6 +33,10 @@ CASES = {
                    "examples/dambreak2d/dambreak2d.py",
                    ["--n", "20"],
                    ["--n", "20", "40", "80", "--plots"]),
+    "dambreak3d": ("SPHERIC test 2: 3-D dam break with an obstacle, pressure and height probes",
+                   "examples/dambreak3d/dambreak3d.py",
+                   ["--dp", "0.04", "--tend", "0.5"],
+                   ["--dp", "0.04", "--tend", "2.0", "--mode", "kk", "--plots"]),
 }
 
 

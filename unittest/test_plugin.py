@@ -13,7 +13,8 @@ import harness
 
 ROOT = Path(os.environ.get("SPHLSM_ROOT", Path(__file__).resolve().parents[1]))
 PLUGIN = ROOT / "build/plugin/sphlsmplugin.so"
-STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid"), ("pair", "sphlsm/fluid"), ("fix", "sphlsm/integrate")]
+STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid"), ("pair", "sphlsm/fluid"), ("fix", "sphlsm/integrate"),
+          ("fix", "sphlsm/probe")]
 SUFFIXES = ["", "/kk", "/kk/device", "/kk/host"]
 
 

@@ -30,30 +30,34 @@ sys.path.insert(0, str(HERE.parents[1] / "python"))
 RHO, NU, P, LENGTH, H = 1000.0, 0.3, 10.0, 0.5, 0.1
 
 
-def timoshenko(P=P, E=1.0e7, nu=NU, length=LENGTH, h=H, kappa=5.0 / 6.0):
-    """End deflection of a cantilever with an end load: bending + shear."""
-    inertia = h ** 4 / 12.0
+def timoshenko(P=P, E=1.0e7, nu=NU, length=LENGTH, h=H, kappa=5.0 / 6.0, dim=3):
+    """End deflection of a cantilever with an end load: bending + shear; in
+    2-D plane strain per unit thickness (E -> E/(1 - nu^2), I = h^3/12, A = h)."""
     G = E / (2.0 * (1.0 + nu))
+    if dim == 2:
+        return P * length ** 3 / (3.0 * E / (1 - nu * nu) * h ** 3 / 12.0) + P * length / (kappa * G * h)
+    inertia = h ** 4 / 12.0
     return P * length ** 3 / (3.0 * E * inertia) + P * length / (kappa * G * h * h)
 
 
 def first_mode(E, rho=RHO, length=LENGTH, h=H):
-    """Angular frequency of the first bending mode (Euler-Bernoulli)."""
+    """Angular frequency of the first bending mode (Euler-Bernoulli; the same
+    in 2-D up to the plane-strain factor, which the relaxation does not need)."""
     return 1.875104 ** 2 * math.sqrt(E * h ** 4 / 12.0 / (rho * h * h * length ** 4))
 
 
-def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0):
+def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0, dim=3):
     from lammps import lammps
     omega = first_mode(E)
-    nparticles = N * N * (round(LENGTH * (N - 1) / H) + 1)
-    gamma = 2.0 * omega * RHO * LENGTH * H * H / nparticles if protocol == "relax" else 0.0
+    nparticles = N ** (dim - 1) * (round(LENGTH * (N - 1) / H) + 1)
+    gamma = 2.0 * omega * RHO * LENGTH * H ** (dim - 1) / nparticles if protocol == "relax" else 0.0
     args = ["-nocite", "-log", "none", "-screen", "none", "-var", "N", str(N), "-var", "E", repr(E),
             "-var", "model", model, "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
             "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta)]
     if mode == "kk":
         args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
     lmp = lammps(cmdargs=args)
-    lmp.file(str(HERE / "in.beam"))
+    lmp.file(str(HERE / ("in.beam" if dim == 3 else "in.beam2d")))
     t0 = time.perf_counter()
     steps, history, tip, converged, failure, energy_drift = 0, [], None, None, None, None
     chunk_time = 2 * math.pi / omega / 20.0
@@ -81,7 +85,7 @@ def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zet
     natoms = lmp.get_natoms()
     lmp.close()
     return {"N": N, "E": E, "model": model, "protocol": protocol, "tip": tip, "steps": steps, "wall_s": wall,
-            "particles": natoms, "history": history, "converged": converged, "failure": failure, "zeta": zeta,
+            "particles": natoms, "history": history, "converged": converged, "failure": failure, "zeta": zeta, "dim": dim,
             "energy_drift": energy_drift}
 
 
@@ -89,17 +93,28 @@ def plots(runs, outdir):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for (model, E), group in sorted(group_by(runs).items()):
-        ok = [r for r in group if r["tip"] is not None]
-        ax.plot([r["N"] for r in ok], [r["tip"] / timoshenko(E=E) for r in ok], "o-",
-                label=f"{model}, E = {E / 1e6:.0f} MPa")
-    ax.axhline(1.0, color="k", lw=1, ls="--", label="Timoshenko")
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for (model, E, dim), group in sorted(group_by(runs).items()):
+        ok = sorted((r for r in group if r["tip"] is not None), key=lambda r: r["N"])
+        label = f"{model}{' 2-D' if dim == 2 else ''}, E = {E / 1e6:.0f} MPa"
+        style = dict(marker="o" if E < 5e7 else "s", mfc="none" if E > 5e7 else None, ls="-" if E < 5e7 else "--")
+        ax.plot([r["N"] for r in ok], [r["tip"] / r["reference"] for r in ok], label=label, **style)
+        if model == "cell":
+            bx.plot([r["N"] for r in ok], [100 * r["error"] for r in ok], label=label, **style)
+    ax.axhline(1.0, color="k", lw=1, ls=":", label="Timoshenko")
     ax.set_xlabel("particles across the section")
     ax.set_ylabel("tip deflection / Timoshenko")
     ax.set_yscale("log")
-    ax.legend(fontsize=8)
-    ax.set_title("Cantilever 0.5 x 0.1 x 0.1 m, P = 10 N")
+    ax.legend(fontsize=7)
+    ax.set_title("both models")
+    for y in (-3, 3):
+        bx.axhline(y, color="k", lw=1, ls=":")
+    bx.axhline(0, color="k", lw=1)
+    bx.set_xlabel("particles across the section")
+    bx.set_ylabel("error of the tip deflection (%)")
+    bx.set_title("cell model (the 3 % bar dotted)")
+    bx.legend(fontsize=7)
+    fig.suptitle("Cantilever 0.5 x 0.1 (x 0.1) m, P = 10 N")
     fig.tight_layout()
     fig.savefig(outdir / "beam_deflection.png", dpi=120)
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -117,7 +132,7 @@ def plots(runs, outdir):
 def group_by(runs):
     groups = {}
     for r in runs:
-        groups.setdefault((r["model"], r["E"]), []).append(r)
+        groups.setdefault((r["model"], r["E"], r.get("dim", 3)), []).append(r)
     return groups
 
 
@@ -134,6 +149,7 @@ def main(argv=None):
     ap.add_argument("--model", nargs="+", default=["cell"], choices=["cell", "paper"])
     ap.add_argument("--protocol", default="auto", choices=["auto", "dynamic", "relax"])
     ap.add_argument("--zeta", type=float, default=0.0, help="damping ratio of one connection, cell model")
+    ap.add_argument("--dim", type=int, default=3, choices=[2, 3], help="2: plane-strain beam, cell model only")
     ap.add_argument("--paper-zeta", type=float, default=0.05,
                     help="damping ratio of one connection, paper model (undamped it has growing modes)")
     ap.add_argument("--paper-max-N", type=int, default=None,
@@ -155,11 +171,11 @@ def main(argv=None):
                     continue
                 protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 else "relax")
                 zeta = a.paper_zeta if model == "paper" else a.zeta
-                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta)
-                r["reference"] = timoshenko(E=E)
+                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta, dim=a.dim)
+                r["reference"] = timoshenko(E=E, dim=a.dim)
                 r["error"] = r["tip"] / r["reference"] - 1.0 if r["tip"] is not None else None
                 runs.append(r)
-                metrics.append({"name": f"tip_{model}_E{E / 1e6:.0f}MPa_n{N}", "value": r["tip"],
+                metrics.append({"name": f"tip_{model}{'_2d' if a.dim == 2 else ''}_E{E / 1e6:.0f}MPa_n{N}", "value": r["tip"],
                                 "reference": r["reference"], "error": r["error"], "tolerance": tolerance(model, N),
                                 "pass": r["error"] is not None and abs(r["error"]) <= tolerance(model, N)})
                 print(f"{model:>5} E={E:8.2e} N={N:3d} {protocol:>7} zeta {zeta}: " +
@@ -177,15 +193,18 @@ def main(argv=None):
 
     if a.stability:
         for model in a.model:
-            r = run_beam(4, 1.0e7, model=model, protocol="dynamic", tend=a.tend, mode=a.mode, zeta=0.0)
-            reached = r["history"][-1][0] if r["history"] else 0.0
-            metrics.append({"name": f"undamped_survival_{model}_s", "value": reached, "reference": a.tend,
-                            "error": reached / a.tend - 1.0, "tolerance": 0.0, "pass": r["failure"] is None})
-            if r["energy_drift"] is not None:
-                metrics.append({"name": f"undamped_energy_drift_{model}", "value": r["energy_drift"], "reference": 0.0,
-                                "error": r["energy_drift"], "tolerance": 1e-3, "pass": r["energy_drift"] <= 1e-3})
-            print(f"{model} undamped, N = 4: " + (f"unstable, lost atoms at {r['failure']}" if r["failure"] else
-                  f"stable to t = {reached:.3g} s, energy drift over the hold phase {r['energy_drift']:.2e} of the elastic energy"))
+            for N in (4, 6):
+                r = run_beam(N, 1.0e7, model=model, protocol="dynamic", tend=a.tend, mode=a.mode, zeta=0.0)
+                reached = r["history"][-1][0] if r["history"] else 0.0
+                metrics.append({"name": f"undamped_survival_{model}_n{N}_s", "value": reached, "reference": a.tend,
+                                "error": reached / a.tend - 1.0, "tolerance": 0.0, "pass": r["failure"] is None})
+                if r["energy_drift"] is not None:
+                    metrics.append({"name": f"undamped_energy_drift_{model}_n{N}", "value": r["energy_drift"],
+                                    "reference": 0.0, "error": r["energy_drift"], "tolerance": 1e-3,
+                                    "pass": r["energy_drift"] <= 1e-3})
+                print(f"{model} undamped, N = {N}: " + (f"unstable, lost atoms at {r['failure']}" if r["failure"] else
+                      f"stable to t = {reached:.3g} s, energy drift over the hold phase {r['energy_drift']:.2e} "
+                      "of the elastic energy"), flush=True)
 
     print(f"\n{'model':>5} {'E (MPa)':>7} {'N':>3} {'protocol':>8} {'particles':>9} {'steps':>8} {'tip (mm)':>9} "
           f"{'Timoshenko':>10} {'error':>7} {'wall (s)':>8}")

@@ -117,6 +117,7 @@ void FixSPHLSMIntegrate::init()
 {
   pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
   if (!pair) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
+  pair->set_xsph(epsilon_xsph > 0.0);    // the pair sums XSPH only if it is used
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix sphlsm/integrate cannot be used with run_style respa");
   int flag, cols;

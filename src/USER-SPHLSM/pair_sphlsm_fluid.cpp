@@ -32,9 +32,9 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), fluid(nullptr), boundary(nullptr), irho(-1), nmax(0), pressure(nullptr), comm_phase(0)
+    gamma(nullptr), fluid(nullptr), boundary(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
 {
-  params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 0.0, 1.0e-6, 0.0, 0.0, 0.0};
+  params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
   comm_forward = 1;
   comm_reverse = 5;
   restartinfo = 1;
@@ -60,7 +60,7 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(xsph);
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
-  memory->destroy(pressure);
+  memory->destroy(prho2);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -72,12 +72,12 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->destroy(xsph);
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
-  memory->destroy(pressure);
+  memory->destroy(prho2);
   memory->create(drho, nmax, "pair:drho");
   memory->create(xsph, nmax, 3, "pair:xsph");
   memory->create(viscmax, nmax, "pair:viscmax");
   memory->create(soundspeed, nmax, "pair:soundspeed");
-  memory->create(pressure, nmax, "pair:pressure");
+  memory->create(prho2, nmax, "pair:prho2");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -95,8 +95,8 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   comm->forward_comm(this);
   eos_all(nall);
 
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff) {
-    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value>();
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on) {
+    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value, decltype(xsph_on)::value>();
   });
 
   if (force->newton_pair) {
@@ -110,7 +110,7 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
    the pair loop of one compiled variant (kernel, viscosity, diffusion)
 ------------------------------------------------------------------------- */
 
-template <int KERNEL, int VISC, int DIFF> void PairSPHLSMFluid::compute_pairs()
+template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::compute_pairs()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -131,7 +131,7 @@ template <int KERNEL, int VISC, int DIFF> void PairSPHLSMFluid::compute_pairs()
     const int i = ilist[ii];
     const int itype = type[i];
     if (!fluid[itype]) continue;
-    const phys::FluidParticle<double> a = {rho[i], pressure[i], soundspeed[i], rmass ? rmass[i] : mass[itype],
+    const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i], rmass ? rmass[i] : mass[itype],
                                            v[i][0], v[i][1], v[i][2]};
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
@@ -143,28 +143,30 @@ template <int KERNEL, int VISC, int DIFF> void PairSPHLSMFluid::compute_pairs()
       const double delz = x[i][2] - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq[itype][jtype]) continue;
-      const phys::FluidParticle<double> b = {rho[j], pressure[j], soundspeed[j], rmass ? rmass[j] : mass[jtype],
+      const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j], rmass ? rmass[j] : mass[jtype],
                                              v[j][0], v[j][1], v[j][2]};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF>(params, a, b, delx, dely, delz, rsq);
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(params, a, b, delx, dely, delz, rsq);
 
       f[i][0] += out.fx;
       f[i][1] += out.fy;
       f[i][2] += out.fz;
       drho[i] += out.drho_a;
-      const double wb = phys::sph_xsph_weight(b.mass, a.rho, b.rho, out.w);
-      xsph[i][0] += wb * (b.vx - a.vx);
-      xsph[i][1] += wb * (b.vy - a.vy);
-      xsph[i][2] += wb * (b.vz - a.vz);
+      if (XSPH) {
+        xsph[i][0] += out.xw_a * (b.vx - a.vx);
+        xsph[i][1] += out.xw_a * (b.vy - a.vy);
+        xsph[i][2] += out.xw_a * (b.vz - a.vz);
+      }
       viscmax[i] = MAX(viscmax[i], out.visc_rate);
       if (newton_pair || j < nlocal) {
         f[j][0] -= out.fx;
         f[j][1] -= out.fy;
         f[j][2] -= out.fz;
         drho[j] += out.drho_b;
-        const double wa = phys::sph_xsph_weight(a.mass, a.rho, b.rho, out.w);
-        xsph[j][0] += wa * (a.vx - b.vx);
-        xsph[j][1] += wa * (a.vy - b.vy);
-        xsph[j][2] += wa * (a.vz - b.vz);
+        if (XSPH) {
+          xsph[j][0] += out.xw_b * (a.vx - b.vx);
+          xsph[j][1] += out.xw_b * (a.vy - b.vy);
+          xsph[j][2] += out.xw_b * (a.vz - b.vz);
+        }
         viscmax[j] = MAX(viscmax[j], out.visc_rate);
       }
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, out.fx, out.fy, out.fz, delx, dely, delz);
@@ -184,10 +186,10 @@ void PairSPHLSMFluid::eos_all(int nall)
   for (int i = 0; i < nall; i++) {
     const int t = type[i];
     if (fluid[t]) {
-      pressure[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]);
+      prho2[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]) / (rho[i] * rho[i]);
       soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
     } else
-      pressure[i] = soundspeed[i] = 0.0;
+      prho2[i] = soundspeed[i] = 0.0;
     drho[i] = viscmax[i] = 0.0;
     xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
   }
@@ -331,6 +333,8 @@ void PairSPHLSMFluid::init_style()
     error->all(FLERR, "Pair style sphlsm/fluid requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
   if (!comm->ghost_velocity) error->all(FLERR, "Pair style sphlsm/fluid requires 'comm_modify vel yes'");
   params.dim = domain->dimension;
+  params.hinv = 1.0 / params.h;
+  params.norm = phys::sph_kernel_norm(params.kernel, params.dim, params.h);
   neighbor->add_request(this);
 }
 

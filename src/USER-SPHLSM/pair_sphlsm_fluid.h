@@ -48,8 +48,13 @@ class PairSPHLSMFluid : public Pair {
   int is_fluid(int itype) const { return fluid[itype] && !boundary[itype]; }
   double rest_density(int itype) const { return rho0[itype]; }
   double smoothing_length() const { return params.h; }
+  void set_xsph(int flag) { params.xsph = flag; }
   double kinematic_viscosity() const { return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0; }
   int rho_index() const { return irho; }
+  int kernel_type() const { return params.kernel; }
+  const double *rest_densities() const { return rho0; }
+  const double *sound_speeds() const { return c0; }
+  const double *tait_exponents() const { return gamma; }
   virtual void sync_arrays_host() {}    // Kokkos form: make the arrays above current on the host
 
  protected:
@@ -58,13 +63,13 @@ class PairSPHLSMFluid : public Pair {
   int *fluid, *boundary;         // per type: has fluid properties; is a boundary (DualSPHysics' DBC)
   int irho;                      // index of d_rho
   int nmax;
-  double *pressure;
+  double *prho2;                 // P / rho^2 per atom
   int comm_phase;                // 0: forward rho; reverse: drho, xsph, viscmax
 
   void allocate();
   virtual void grow_arrays(int);
   void eos_all(int nall);
-  template <int KERNEL, int VISC, int DIFF> void compute_pairs();
+  template <int KERNEL, int VISC, int DIFF, int XSPH> void compute_pairs();
 };
 
 }    // namespace LAMMPS_NS

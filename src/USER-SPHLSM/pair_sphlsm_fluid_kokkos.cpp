@@ -47,7 +47,7 @@ template <class DeviceType> PairSPHLSMFluidKokkos<DeviceType>::~PairSPHLSMFluidK
   memoryKK->destroy_kokkos(k_xsph, xsph);
   memoryKK->destroy_kokkos(k_viscmax, viscmax);
   memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
-  memoryKK->destroy_kokkos(k_pressure, pressure);
+  memoryKK->destroy_kokkos(k_prho2, prho2);
   memoryKK->destroy_kokkos(k_vatom, vatom);
 }
 
@@ -62,17 +62,17 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
   memoryKK->destroy_kokkos(k_xsph, xsph);
   memoryKK->destroy_kokkos(k_viscmax, viscmax);
   memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
-  memoryKK->destroy_kokkos(k_pressure, pressure);
+  memoryKK->destroy_kokkos(k_prho2, prho2);
   memoryKK->create_kokkos(k_drho, drho, nmax, "sphlsm/fluid:drho");
   memoryKK->create_kokkos(k_xsph, xsph, nmax, "sphlsm/fluid:xsph");
   memoryKK->create_kokkos(k_viscmax, viscmax, nmax, "sphlsm/fluid:viscmax");
   memoryKK->create_kokkos(k_soundspeed, soundspeed, nmax, "sphlsm/fluid:soundspeed");
-  memoryKK->create_kokkos(k_pressure, pressure, nmax, "sphlsm/fluid:pressure");
+  memoryKK->create_kokkos(k_prho2, prho2, nmax, "sphlsm/fluid:prho2");
   d_drho = k_drho.template view<DeviceType>();
   d_xsph = k_xsph.template view<DeviceType>();
   d_viscmax = k_viscmax.template view<DeviceType>();
   d_soundspeed = k_soundspeed.template view<DeviceType>();
-  d_pressure = k_pressure.template view<DeviceType>();
+  d_prho2 = k_prho2.template view<DeviceType>();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -146,12 +146,13 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   copymode = 1;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
   EV_FLOAT ev;
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff) {
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on) {
     constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
+    constexpr int X = decltype(xsph_on)::value;
     if (evflag)
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D>>(0, inum), *this, ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D, X>>(0, inum), *this, ev);
     else
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D>>(0, inum), *this, ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D, X>>(0, inum), *this, ev);
   });
   copymode = 0;
 
@@ -161,7 +162,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     k_vatom.template modify<DeviceType>();
     k_vatom.sync_host();
   }
-  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_pressure}) dv->template modify<DeviceType>();
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_prho2}) dv->template modify<DeviceType>();
   k_xsph.template modify<DeviceType>();
   atomKK->modified(execution_space, F_MASK);
 }
@@ -170,7 +171,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
 
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_host()
 {
-  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_pressure}) dv->sync_host();
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_prho2}) dv->sync_host();
   k_xsph.sync_host();
 }
 
@@ -181,7 +182,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 {
   const TypeProps &p = d_props(type(i));
   const double rho = dvector(irho_kk, i);
-  d_pressure(i) = p.fluid ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) : 0.0;
+  d_prho2(i) = p.fluid ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
   d_soundspeed(i) = p.fluid ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
 }
 
@@ -190,16 +191,16 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG, int KERNEL, int VISC, int DIFF>
+template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
-    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF>, const int &ii, EV_FLOAT &ev) const
+    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH>, const int &ii, EV_FLOAT &ev) const
 {
   const int i = d_ilist(ii);
   const int itype = type(i);
   const TypeProps &pi = d_props(itype);
   double fx = 0.0, fy = 0.0, fz = 0.0, drho_i = 0.0, vmax = 0.0, xs[3] = {0.0, 0.0, 0.0};
   if (pi.fluid) {
-    const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_pressure(i), d_soundspeed(i),
+    const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_prho2(i), d_soundspeed(i),
                                            rmass_flag ? double(rmass(i)) : double(mass(itype)), v(i, 0), v(i, 1),
                                            v(i, 2)};
     const int jnum = d_numneigh(i);
@@ -211,18 +212,19 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
       const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq_kk) continue;
-      const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_pressure(j), d_soundspeed(j),
+      const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_prho2(j), d_soundspeed(j),
                                              rmass_flag ? double(rmass(j)) : double(mass(jtype)), v(j, 0),
                                              v(j, 1), v(j, 2)};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF>(params, a, b, delx, dely, delz, rsq);
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(params, a, b, delx, dely, delz, rsq);
       fx += out.fx;
       fy += out.fy;
       fz += out.fz;
       drho_i += out.drho_a;
-      const double wb = phys::sph_xsph_weight(b.mass, a.rho, b.rho, out.w);
-      xs[0] += wb * (b.vx - a.vx);
-      xs[1] += wb * (b.vy - a.vy);
-      xs[2] += wb * (b.vz - a.vz);
+      if (XSPH) {
+        xs[0] += out.xw_a * (b.vx - a.vx);
+        xs[1] += out.xw_a * (b.vy - a.vy);
+        xs[2] += out.xw_a * (b.vz - a.vz);
+      }
       vmax = out.visc_rate > vmax ? out.visc_rate : vmax;
       if (EVFLAG) {
         const double vv[6] = {0.5 * delx * out.fx, 0.5 * dely * out.fy, 0.5 * delz * out.fz,

@@ -21,7 +21,7 @@ PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
 namespace LAMMPS_NS {
 
 struct TagSPHLSMFluidEOS {};
-template <int EVFLAG, int KERNEL, int VISC, int DIFF> struct TagSPHLSMFluidForce {};
+template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH> struct TagSPHLSMFluidForce {};
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
 
@@ -56,17 +56,17 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   void unpack_forward_comm(int, int, double *) override;
 
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
-  template <int EVFLAG, int KERNEL, int VISC, int DIFF>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF>, const int &, EV_FLOAT &) const;
+  template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH>, const int &, EV_FLOAT &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 
   // device views fix sphlsm/integrate/kk reads
   typedef Kokkos::DualView<double *, Kokkos::LayoutRight, DeviceType> tdual_scalar;
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
-  tdual_scalar k_drho, k_viscmax, k_soundspeed, k_pressure;
+  tdual_scalar k_drho, k_viscmax, k_soundspeed, k_prho2;
   tdual_vec3 k_xsph;
-  typename tdual_scalar::t_dev d_drho, d_viscmax, d_soundspeed, d_pressure;
+  typename tdual_scalar::t_dev d_drho, d_viscmax, d_soundspeed, d_prho2;
   typename tdual_vec3::t_dev d_xsph;
   Kokkos::View<TypeProps *, DeviceType> d_props;
 

@@ -277,36 +277,58 @@ namespace phys {
     T fac;    ///< (dW/dr)/r, so that grad_a W_ab = fac * (x_a - x_b)
   };
 
-  /// Smoothing kernel with support 2h.  Wendland C2 ("quintic", Wendland 1995):
-  /// W = a (1 - q/2)^4 (2q + 1), a = 7/(4 pi h^2) in 2-D, 21/(16 pi h^3) in 3-D;
-  /// cubic spline (Monaghan & Lattanzio 1985): a = 10/(7 pi h^2), 1/(pi h^3).
-  template <class T> SPHLSM_INLINE KernelOut<T> sph_kernel(int kernel, int dim, T r, T h)
+  /// Normalisation alpha_D of the kernels below, per dimension.
+  template <class T> SPHLSM_INLINE T sph_kernel_norm(int kernel, int dim, T h)
   {
-    const T q = r / h;
-    if (q >= T(2)) return {T(0), T(0)};
     const T hd = dim == 3 ? h * h * h : h * h;
-    if (kernel == KERNEL_WENDLAND) {
-      const T a = (dim == 3 ? T(21.0 / (16.0 * M_PI)) : T(7.0 / (4.0 * M_PI))) / hd;
+    if (kernel == KERNEL_WENDLAND) return (dim == 3 ? T(21.0 / (16.0 * M_PI)) : T(7.0 / (4.0 * M_PI))) / hd;
+    return (dim == 3 ? T(1.0 / M_PI) : T(10.0 / (7.0 * M_PI))) / hd;
+  }
+
+  /// Smoothing kernel with support 2h at q = r/h, given alpha_D and 1/h.
+  /// Wendland C2 ("quintic", Wendland 1995): W = a (1 - q/2)^4 (2q + 1),
+  /// a = 7/(4 pi h^2) in 2-D, 21/(16 pi h^3) in 3-D; cubic spline
+  /// (Monaghan & Lattanzio 1985): a = 10/(7 pi h^2), 1/(pi h^3).
+  template <class T, int KERNEL> SPHLSM_INLINE KernelOut<T> sph_kernel_q(T q, T a, T hinv)
+  {
+    if (q >= T(2)) return {T(0), T(0)};
+    if (KERNEL == KERNEL_WENDLAND) {
       const T u = T(1) - T(0.5) * q, u3 = u * u * u;
       // dW/dr = -5 a q u^3 / h, so (dW/dr)/r = -5 a u^3 / h^2
-      return {a * u3 * u * (T(2) * q + T(1)), T(-5) * a * u3 / (h * h)};
+      return {a * u3 * u * (T(2) * q + T(1)), T(-5) * a * u3 * hinv * hinv};
     }
-    const T a = (dim == 3 ? T(1.0 / M_PI) : T(10.0 / (7.0 * M_PI))) / hd;
-    if (q < T(1)) return {a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), a * (T(-3) + T(2.25) * q) / (h * h)};
+    if (q < T(1)) return {a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), a * (T(-3) + T(2.25) * q) * hinv * hinv};
     const T u = T(2) - q;
-    return {a * T(0.25) * u * u * u, r > T(0) ? a * T(-0.75) * u * u / (h * r) : T(0)};
+    return {a * T(0.25) * u * u * u, q > T(0) ? a * T(-0.75) * u * u * hinv * hinv / q : T(0)};
+  }
+
+  /// The kernel at distance r (any kernel, for probes and tests).
+  template <class T> SPHLSM_INLINE KernelOut<T> sph_kernel(int kernel, int dim, T r, T h)
+  {
+    const T a = sph_kernel_norm(kernel, dim, h);
+    return kernel == KERNEL_WENDLAND ? sph_kernel_q<T, KERNEL_WENDLAND>(r / h, a, T(1) / h)
+                                     : sph_kernel_q<T, KERNEL_CUBIC>(r / h, a, T(1) / h);
   }
 
   /// Tait equation of state, Eq. 4: P = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.
+  /// gamma = 7, the usual value, by multiplication (a general pow costs ten times as much).
   template <class T> SPHLSM_INLINE T tait_pressure(T rho, T rho0, T c0, T gamma)
   {
-    return c0 * c0 * rho0 / gamma * (pow(rho / rho0, gamma) - T(1));
+    const T q = rho / rho0;
+    T qg;
+    if (gamma == T(7)) {
+      const T q3 = q * q * q;
+      qg = q3 * q3 * q;
+    } else
+      qg = pow(q, gamma);
+    return c0 * c0 * rho0 / gamma * (qg - T(1));
   }
 
   /// Speed of sound of the Tait fluid at density rho: c0 (rho/rho0)^((gamma-1)/2).
   template <class T> SPHLSM_INLINE T tait_sound_speed(T rho, T rho0, T c0, T gamma)
   {
-    return c0 * pow(rho / rho0, T(0.5) * (gamma - T(1)));
+    const T q = rho / rho0;
+    return gamma == T(7) ? c0 * q * q * q : c0 * pow(q, T(0.5) * (gamma - T(1)));
   }
 
   enum SPHViscosity { VISC_NONE = 0, VISC_LAMINAR = 1, VISC_ARTIFICIAL = 2 };
@@ -314,20 +336,23 @@ namespace phys {
 
   template <class T> struct FluidParams {
     int kernel, dim, viscosity, diffusion;
+    int xsph;       ///< 1: sum the XSPH correction (the integrator uses it)
     T h, nu0;       ///< smoothing length; kinematic viscosity (laminar)
     T alpha;        ///< artificial viscosity coefficient (Monaghan)
     T delta;        ///< delta-SPH coefficient (Molteni & Colagrossi)
     T eta2;         ///< 0.01 h^2, keeps 1/r^2 finite
+    T hinv, norm;   ///< 1/h and the kernel's alpha_D
   };
 
+  /// A particle as the pair sees it; prho2 = P/rho^2, computed once per particle.
   template <class T> struct FluidParticle {
-    T rho, p, cs, mass, vx, vy, vz;
+    T rho, prho2, cs, mass, vx, vy, vz;
   };
 
   template <class T> struct FluidPairOut {
     T fx, fy, fz;       ///< force on a (mass times acceleration), minus on b
     T drho_a, drho_b;   ///< density rates of a and b (continuity + diffusion)
-    T w;                ///< kernel value, for XSPH
+    T xw_a, xw_b;       ///< XSPH weights: a's correction gains xw_a (v_b - v_a), b's xw_b (v_a - v_b)
     T visc_rate;        ///< |h v_ab.r_ab/(r^2 + eta^2)| for the time step of Eq. 24
   };
 
@@ -338,31 +363,34 @@ namespace phys {
   /// or Monaghan's artificial viscosity, -m_a m_b Pi_ab grad_a W_ab with
   ///   Pi_ab = -alpha cbar mu_ab / rhobar, mu_ab = h v_ab.r_ab/(r^2 + eta^2) (approaching pairs);
   /// continuity, Eq. 3: drho_a/dt = m_b v_ab . grad_a W_ab (and a <-> b);
+  /// XSPH (Monaghan 1989): a's velocity correction gains m_b/rhobar_ab (v_b - v_a) W_ab;
   /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a)
   ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del.
   /// Forces are equal and opposite; mass and momentum are conserved.
   /// KERNEL, VISC and DIFF are compile-time copies of prm.kernel, prm.viscosity
   /// and prm.diffusion: a term a scene does not use is not in its loop.
-  template <class T, int KERNEL, int VISC, int DIFF>
+  template <class T, int KERNEL, int VISC, int DIFF, int XSPH>
   SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
                                                const FluidParticle<T> &b, T delx, T dely, T delz, T rsq)
   {
     const T r = sqrt(rsq);
-    const auto k = sph_kernel(KERNEL, prm.dim, r, prm.h);
+    const auto k = sph_kernel_q<T, KERNEL>(r * prm.hinv, prm.norm, prm.hinv);
     const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
     const T vr = dvx * delx + dvy * dely + dvz * delz;    // v_ab . r_ab
     const T rdw = k.fac * rsq;                             // r_ab . grad_a W_ab
+    const T inv_r2 = T(1) / (rsq + prm.eta2);
+    const T inv_rhosum = T(1) / (a.rho + b.rho);
+    const T mm = a.mass * b.mass;
     FluidPairOut<T> out;
     // pressure (and artificial viscosity) act along grad W
-    T coef = -a.mass * b.mass * (a.p / (a.rho * a.rho) + b.p / (b.rho * b.rho));
-    const T mu = prm.h * vr / (rsq + prm.eta2);
-    if (VISC == VISC_ARTIFICIAL && vr < T(0))
-      coef += a.mass * b.mass * prm.alpha * T(0.5) * (a.cs + b.cs) * mu / (T(0.5) * (a.rho + b.rho));
+    T coef = -mm * (a.prho2 + b.prho2);
+    const T mu = prm.h * vr * inv_r2;
+    if (VISC == VISC_ARTIFICIAL && vr < T(0)) coef += mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
     out.fx = coef * k.fac * delx;
     out.fy = coef * k.fac * dely;
     out.fz = coef * k.fac * delz;
     if (VISC == VISC_LAMINAR) {
-      const T lam = a.mass * b.mass * T(4) * prm.nu0 * rdw / ((a.rho + b.rho) * (rsq + prm.eta2));
+      const T lam = mm * T(4) * prm.nu0 * rdw * inv_rhosum * inv_r2;
       out.fx += lam * dvx;
       out.fy += lam * dvy;
       out.fz += lam * dvz;
@@ -371,11 +399,15 @@ namespace phys {
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
     if (DIFF == DIFF_MOLTENI) {
-      const T d = T(2) * prm.delta * prm.h * T(0.5) * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) / (rsq + prm.eta2);
+      const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
       out.drho_a += d * b.mass / b.rho;
       out.drho_b -= d * a.mass / a.rho;
     }
-    out.w = k.w;
+    if (XSPH) {
+      out.xw_a = T(2) * b.mass * k.w * inv_rhosum;
+      out.xw_b = T(2) * a.mass * k.w * inv_rhosum;
+    } else
+      out.xw_a = out.xw_b = T(0);
     out.visc_rate = fabs(mu);
     return out;
   }
@@ -384,14 +416,18 @@ namespace phys {
     static constexpr int value = V;
   };
 
-  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>) for the variant prm selects:
-  /// the one switch between run-time settings and compiled variants.
+  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>, IntC<XSPH>) for the variant
+  /// prm selects: the one switch between run-time settings and compiled variants.
   template <class T, class F> inline void sph_dispatch(const FluidParams<T> &prm, F &&f)
   {
     auto visc_diff = [&](auto kernel) {
       auto diff = [&](auto visc) {
-        if (prm.diffusion == DIFF_MOLTENI) f(kernel, visc, IntC<DIFF_MOLTENI>());
-        else f(kernel, visc, IntC<DIFF_NONE>());
+        auto xsph = [&](auto d) {
+          if (prm.xsph) f(kernel, visc, d, IntC<1>());
+          else f(kernel, visc, d, IntC<0>());
+        };
+        if (prm.diffusion == DIFF_MOLTENI) xsph(IntC<DIFF_MOLTENI>());
+        else xsph(IntC<DIFF_NONE>());
       };
       if (prm.viscosity == VISC_LAMINAR) diff(IntC<VISC_LAMINAR>());
       else if (prm.viscosity == VISC_ARTIFICIAL) diff(IntC<VISC_ARTIFICIAL>());
@@ -399,13 +435,6 @@ namespace phys {
     };
     if (prm.kernel == KERNEL_CUBIC) visc_diff(IntC<KERNEL_CUBIC>());
     else visc_diff(IntC<KERNEL_WENDLAND>());
-  }
-
-  /// XSPH contribution of b to the velocity correction of a (Monaghan 1989):
-  /// epsilon m_b / rhobar_ab (v_b - v_a) W_ab; returned without epsilon.
-  template <class T> SPHLSM_INLINE T sph_xsph_weight(T mass_b, T rho_a, T rho_b, T w)
-  {
-    return mass_b * w / (T(0.5) * (rho_a + rho_b));
   }
 
   /// Symplectic density update of DualSPHysics' corrector:

@@ -11,6 +11,7 @@
 
 #include "bond_sphlsm_spring.h"
 #include "fix_sphlsm_integrate.h"
+#include "fix_sphlsm_probe.h"
 #include "fix_sphlsm_solid.h"
 #include "pair_sphlsm_fluid.h"
 
@@ -18,6 +19,7 @@
 #include "bond_sphlsm_spring_kokkos.h"
 #include "fix_sphlsm_solid_kokkos.h"
 #include "fix_sphlsm_integrate_kokkos.h"
+#include "fix_sphlsm_probe_kokkos.h"
 #include "pair_sphlsm_fluid_kokkos.h"
 #endif
 
@@ -88,6 +90,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
         (lammpsplugin_factory1 *) &pair_creator<PairSPHLSMFluid, false>, nullptr);
   r.add("fix", "sphlsm/integrate", "SPH-LSM symplectic integrator with XSPH and variable time step",
         nullptr, (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMIntegrate, false>);
+  r.add("fix", "sphlsm/probe", "SPH-LSM pressure and free-surface probes", nullptr,
+        (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMProbe, false>);
 
 #ifdef LMP_KOKKOS
   // LAMMPS keeps the name pointers: they must be string literals
@@ -108,6 +112,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.add("fix", "sphlsm/integrate/kk", "SPH-LSM integrator (Kokkos)", nullptr, integ_dev);
   r.add("fix", "sphlsm/integrate/kk/device", "SPH-LSM integrator (Kokkos, device)", nullptr, integ_dev);
   r.add("fix", "sphlsm/integrate/kk/host", "SPH-LSM integrator (Kokkos, host)", nullptr, integ_host);
+  auto *probe_dev = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMProbeKokkos<LMPDeviceType>, true>;
+  auto *probe_host = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMProbeKokkos<LMPHostType>, true>;
+  r.add("fix", "sphlsm/probe/kk", "SPH-LSM probes (Kokkos)", nullptr, probe_dev);
+  r.add("fix", "sphlsm/probe/kk/device", "SPH-LSM probes (Kokkos, device)", nullptr, probe_dev);
+  r.add("fix", "sphlsm/probe/kk/host", "SPH-LSM probes (Kokkos, host)", nullptr, probe_host);
   r.add("fix", "sphlsm/solid/kk", "SPH-LSM elastic body (Kokkos)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/device", "SPH-LSM elastic body (Kokkos, device)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/host", "SPH-LSM elastic body (Kokkos, host)", nullptr, fix_host);

@@ -184,6 +184,77 @@ int main()
     close("kahan sum keeps them", comp.value(), 1000.0, 0.0);
   }
 
+  // SPH kernels: normalised (midpoint rule over the support), (dW/dr)/r by differences
+  for (int kernel = 0; kernel < 2; kernel++)
+    for (int dim = 2; dim <= 3; dim++) {
+      const double h = 0.7;
+      const int n = 4000;
+      double integral = 0.0, maxerr = 0.0;
+      for (int k = 0; k < n; k++) {
+        const double r = (k + 0.5) * 2.0 * h / n;
+        const double shell = dim == 3 ? 4.0 * M_PI * r * r : 2.0 * M_PI * r;
+        integral += sph_kernel(kernel, dim, r, h).w * shell * 2.0 * h / n;
+        const double d = 1e-6;
+        const double dwdr = (sph_kernel(kernel, dim, r + d, h).w - sph_kernel(kernel, dim, r - d, h).w) / (2 * d);
+        if (r > 2e-6 && r < 2 * h - 2e-6)
+          maxerr = std::fmax(maxerr, std::fabs(dwdr - sph_kernel(kernel, dim, r, h).fac * r) /
+                                         std::fabs(sph_kernel(kernel, dim, 0.5 * h, h).fac * h));
+      }
+      char name[64];
+      std::snprintf(name, sizeof(name), "kernel %d %d-D normalised", kernel, dim);
+      close(name, integral, 1.0, 1e-6);
+      std::snprintf(name, sizeof(name), "kernel %d %d-D gradient", kernel, dim);
+      close(name, maxerr, 0.0, 1e-6);
+      close("kernel zero outside support", sph_kernel(kernel, dim, 2.0 * h, h).w, 0.0, 0.0);
+    }
+
+  // Tait EOS: the gamma = 7 fast path is the general formula
+  close("tait p at rho0", tait_pressure(1000.0, 1000.0, 20.0, 7.0), 0.0, 0.0);
+  close("tait p gamma 7", tait_pressure(1010.0, 1000.0, 20.0, 7.0), 400.0 * 1000.0 / 7.0 * (std::pow(1.01, 7) - 1), 1e-13);
+  close("tait p gamma 1.4", tait_pressure(1.2, 1.0, 340.0, 1.4), 340.0 * 340.0 / 1.4 * (std::pow(1.2, 1.4) - 1), 1e-13);
+  close("tait c gamma 7", tait_sound_speed(1010.0, 1000.0, 20.0, 7.0), 20.0 * std::pow(1.01, 3.0), 1e-14);
+  close("tait c gamma 1.4", tait_sound_speed(1.2, 1.0, 340.0, 1.4), 340.0 * std::pow(1.2, 0.2), 1e-14);
+
+  // fluid pair: equal and opposite forces, continuity symmetric, every variant
+  {
+    FluidParams<double> prm = {KERNEL_WENDLAND, 3, VISC_LAMINAR, DIFF_MOLTENI, 1, 0.012, 1e-3, 0.1, 0.1,
+                               0.01 * 0.012 * 0.012, 1.0 / 0.012, 0.0};
+    const FluidParticle<double> a = {1010.0, tait_pressure(1010.0, 1000.0, 20.0, 7.0) / (1010.0 * 1010.0), 20.0,
+                                     0.001, 0.3, -0.1, 0.2};
+    const FluidParticle<double> b = {995.0, tait_pressure(995.0, 1000.0, 20.0, 7.0) / (995.0 * 995.0), 20.0,
+                                     0.002, -0.2, 0.05, 0.1};
+    int variants = 0;
+    for (int kernel = 0; kernel < 2; kernel++)
+      for (int visc = 0; visc < 3; visc++)
+        for (int diff = 0; diff < 2; diff++)
+          for (int xsph = 0; xsph < 2; xsph++) {
+            prm.kernel = kernel;
+            prm.viscosity = visc;
+            prm.diffusion = diff;
+            prm.xsph = xsph;
+            prm.norm = sph_kernel_norm(kernel, 3, prm.h);
+            sph_dispatch(prm, [&](auto k, auto v, auto d, auto x) {
+              constexpr int K = decltype(k)::value, V = decltype(v)::value, D = decltype(d)::value;
+              constexpr int X = decltype(x)::value;
+              close("dispatch picks the variant", K * 1000 + V * 100 + D * 10 + X,
+                    kernel * 1000 + visc * 100 + diff * 10 + xsph, 0.0);
+              const auto ab = sph_fluid_pair<double, K, V, D, X>(prm, a, b, 0.006, 0.004, -0.003, 0.000061);
+              const auto ba = sph_fluid_pair<double, K, V, D, X>(prm, b, a, -0.006, -0.004, 0.003, 0.000061);
+              close("pair fx antisymmetric", ab.fx, -ba.fx, 1e-13);
+              close("pair fz antisymmetric", ab.fz, -ba.fz, 1e-13);
+              close("pair drho symmetric", ab.drho_a, ba.drho_b, 1e-13);
+              close("xsph weights", ab.xw_a, ba.xw_b, 1e-13);
+              variants++;
+            });
+          }
+    close("24 variants", variants, 24.0, 0.0);
+  }
+
+  // symplectic density corrector: exact for drho = 0, second order otherwise
+  close("density corrector at rest", sph_density_corrector(1000.0, 0.0, 1000.0, 1e-3), 1000.0, 0.0);
+  close("density corrector", sph_density_corrector(1000.0, -50.0, 1000.0, 1e-3),
+        1000.0 * (2 - 5e-5) / (2 + 5e-5), 1e-15);
+
   // float instantiation compiles and agrees to float precision
   close("float k_global", lsm_k_global(1.0f, Vec3<float>{5.0f, 1.0f, 1.0f}).y, 0.6, 1e-6);
 

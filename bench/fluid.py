@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""WCSPH throughput against LAMMPS' own SPH package (pair_style sph/taitwater
++ fix sph) on the same particles with the same support radius.
+
+    python3 fluid.py [--n 46] [--steps 100] [--reps 3] [--quick] [--out DIR]
+
+A periodic cubic block of n^3 fluid particles (dp = 0.01 m, n = 46: 97 336)
+with a small velocity field; support radius 3 dp for both (our h = 1.5 dp,
+the peer's h = 3 dp), fixed time step.  Each variant runs in its own process
+(one Kokkos configuration per process); medians of --reps runs.
+
+Metrics (ratio = ours/peer, higher is better):
+  pairs_per_s_plain_2ranks, pairs_per_s_kk_2threads: pair interactions per
+    second counted as DualSPHysics does, (pairs within the support) x (force
+    evaluations) / wall time; our symplectic step evaluates forces twice
+    (two LAMMPS steps), the peer's once per step;
+  particle_steps_per_s_*: particles x full time steps / wall time;
+  cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
+  scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k).
+"""
+
+import argparse
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve()
+DP, RHO0, C0 = 0.01, 1000.0, 20.0
+
+
+def loop_time(logfile):
+    rows = re.findall(r"^Loop time of ([\d.eE+-]+) on \d+ procs for (\d+) steps", Path(logfile).read_text(), re.M)
+    return float(rows[-1][0]), int(rows[-1][1])
+
+
+def block(n, peer, pair_args="viscosity laminar 1e-6", integ_args="xsph 0.5"):
+    common = ["units si", "dimension 3", "boundary p p p", "atom_modify map array", f"lattice sc {DP}",
+              f"region box block 0 {n} 0 {n} 0 {n}"]
+    vel = ["variable vx atom 0.01*sin(2*PI*y/$(lz))", "variable vy atom 0.01*cos(2*PI*z/$(lz))",
+           "velocity all set v_vx v_vy 0.0 units box"]
+    cut = 3 * DP
+    if peer:
+        return (["atom_style sph"] + common + ["create_box 1 box", "create_atoms 1 box", f"mass 1 {RHO0 * DP ** 3}",
+                f"set group all sph/rho {RHO0}", f"pair_style sph/taitwater", f"pair_coeff * * {RHO0} {C0} 1e-3 {cut}",
+                "comm_modify vel yes", f"neighbor {0.1 * cut} bin"] + vel + ["fix sph all sph", "timestep 1e-5"])
+    return (["atom_style atomic"] + common + ["create_box 1 box", "create_atoms 1 box", f"mass 1 {RHO0 * DP ** 3}",
+            "fix rho all property/atom d_rho ghost yes", f"set group all d_rho {RHO0}",
+            f"pair_style sphlsm/fluid {cut / 2!r} {pair_args}", f"pair_coeff * * {RHO0} {C0}", "comm_modify vel yes",
+            f"neighbor {0.1 * cut} bin"] + vel + [f"fix sph all sphlsm/integrate dt 2e-5 {integ_args}"])
+
+
+def worker(tasks, reps, kk, logdir):
+    """tasks: list of [name, n, peer, pair_args, integ_args, steps]"""
+    from lammps import lammps
+    args = ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"] if kk else [])
+    out = {t[0]: [] for t in tasks}
+    for rep in range(reps):
+        for name, n, peer, pair_args, integ_args, steps in tasks:
+            log = os.path.join(logdir, f"{name}{rep}.log")
+            lmp = lammps(cmdargs=args + ["-log", log])
+            lmp.commands_list(block(n, peer, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
+            me = lmp.extract_setting("world_rank")
+            lib = lmp.lib
+            lmp.close()
+            if me == 0:
+                out[name].append(loop_time(log))
+    lib.lammps_kokkos_finalize()    # not lmp.finalize(): it would end this Python too
+    lib.lammps_mpi_finalize()
+    return out
+
+
+def variant(tasks, reps, kk=False, ranks=1):
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, str(HERE), "--worker", json.dumps(tasks), "--reps", str(reps), "--logdir", tmp]
+        cmd += ["--kk"] if kk else []
+        if ranks > 1:
+            cmd = ["mpirun", "-np", str(ranks), "--bind-to", "none"] + cmd
+        env = dict(os.environ, OMP_NUM_THREADS="2" if kk else "1", OMP_PROC_BIND="false")
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        if proc.returncode != 0:
+            raise RuntimeError(f"variant failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
+        res = json.loads(proc.stdout.strip().splitlines()[-1])
+    # median time per step of each task
+    return {name: statistics.median(t / s for t, s in runs) for name, runs in res.items()}
+
+
+def pairs_within(n, cut=3 * DP):
+    """Pairs of the periodic lattice closer than the support radius (exact)."""
+    k = int(cut / DP)
+    offsets = [(i, j, l) for i in range(-k, k + 1) for j in range(-k, k + 1) for l in range(-k, k + 1)
+               if 0 < (i * i + j * j + l * l) * DP * DP < cut * cut]
+    return n ** 3 * len(offsets) // 2
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=46)
+    ap.add_argument("--steps", type=int, default=100)
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--logdir", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.worker:
+        res = worker(json.loads(a.worker), a.reps, a.kk, a.logdir)
+        if any(res.values()):
+            print(json.dumps(res))
+        return 0
+    if a.quick:
+        a.n, a.steps, a.reps = 16, 20, 1
+    n, steps = a.n, a.steps
+    main_tasks = [["ours", n, False, "viscosity laminar 1e-6", "xsph 0.5", steps],
+                  ["peer", n, True, "", "", steps]]
+    mpi = variant(main_tasks, a.reps, ranks=2)
+    kk = variant(main_tasks[:1], a.reps, kk=True)
+    npairs, natoms = pairs_within(n), n ** 3
+    metrics = []
+    # per LAMMPS step: ours evaluates forces once (half a symplectic step), the peer once (a full step)
+    for label, ours in (("plain_2ranks", mpi["ours"]), ("kk_2threads", kk["ours"])):
+        metrics.append({"name": f"pairs_per_s_{label}", "ours": npairs / ours, "peer": npairs / mpi["peer"],
+                        "unit": "pair interactions/s"})
+        metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * ours),
+                        "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})
+
+    # cost of the optional terms: plain, 1 rank, time per step with the term off / on
+    nc = max(12, n // 2)
+    terms = [["base", nc, False, "viscosity none", "xsph 0", steps],
+             ["laminar", nc, False, "viscosity laminar 1e-6", "xsph 0", steps],
+             ["artificial", nc, False, "viscosity artificial 0.01", "xsph 0", steps],
+             ["delta", nc, False, "viscosity none delta 0.1", "xsph 0", steps],
+             ["xsph", nc, False, "viscosity none", "xsph 0.5", steps],
+             ["cubic", nc, False, "viscosity none kernel cubic", "xsph 0", steps]]
+    cost = variant(terms, a.reps)
+    for term in ("laminar", "artificial", "delta", "xsph", "cubic"):
+        metrics.append({"name": f"cost_{term}", "ours": 1.0 / cost[term], "peer": 1.0 / cost["base"],
+                        "unit": "steps/s (term on / off)"})
+
+    # scaling with particle count
+    sizes = [22, 31] if a.quick else [22, 31, 46, 67, 100]
+    scale = variant([[f"n{m}", m, False, "viscosity laminar 1e-6", "xsph 0.5", max(5, steps // 5)] for m in sizes], 1)
+    x = np.log([m ** 3 for m in sizes])
+    y = np.log([scale[f"n{m}"] for m in sizes])
+    slope = float(np.polyfit(x, y, 1)[0])
+    result = {"bench": "fluid", "machine": f"{platform.node()} {platform.machine()} {os.cpu_count()} cores",
+              "block": f"{n}^3 = {natoms} particles, {npairs} pairs within 3 dp", "steps": steps, "reps": a.reps,
+              "metrics": metrics,
+              "scaling": {"particles": [m ** 3 for m in sizes], "s_per_step": [scale[f"n{m}"] for m in sizes],
+                          "slope": slope}}
+    metrics.append({"name": "scaling_slope", "ours": slope, "peer": 1.0, "unit": "d log t / d log N"})
+    for m in metrics:
+        m["ratio"] = m["ours"] / m["peer"]
+    if a.out:
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "bench.json").write_text(json.dumps(result, indent=2))
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

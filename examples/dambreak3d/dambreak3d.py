@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""3-D dam break with an obstacle: SPHERIC benchmark test 2 (Kleefsman et al.
+2005, J. Comput. Phys. 206: 363-393).
+
+    python3 dambreak3d.py [--dp 0.04] [--tend 2] [--mode plain|kk] [--ranks 1] [--out DIR] [--plots]
+
+Tank 3.22 x 1.0 x 1.0 m; water 1.228 m long (x from 1.992 to 3.22 m), 1.0 m
+wide, 0.55 m deep; a box 0.161 x 0.403 x 0.161 m on the floor, x from 0.6635
+to 0.8245 m, y from 0.295 to 0.698 m.  Walls, floor and box are dynamic
+boundary particles (as many layers as the kernel support needs).  Pressure
+probes on the box's water-facing face (x = 0.8245 m, y = 0.5 m) at z = 0.021,
+0.061, 0.101, 0.141 m and on its top (z = 0.161 m) at x = 0.8035, 0.7635,
+0.7235, 0.6835 m; free-surface height probes at x = 0.496, 0.992, 1.488,
+2.638 m (y = 0.5 m).  Settings as DualSPHysics' dam-break case: Wendland
+kernel, c0 = 20 sqrt(g H), artificial viscosity 0.01, delta-SPH 0.1,
+XSPH 0.5, CFL 0.2.  Writes DIR/probes.txt (time series), DIR/summary.json
+(with the measured impact time and peak pressure at P1, and the largest
+density deviation, for which WCSPH's usual bound of 5 % is the tolerance)
+and, with --plots, DIR/dambreak3d_probes.png.  The probe series are the
+result: compare them with the experiment's (not stored here).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from sphlsm import fluid  # noqa: E402
+
+G, RHO0, H = 9.81, 1000.0, 0.55
+PRESSURE = [(0.8245, 0.5, z) for z in (0.021, 0.061, 0.101, 0.141)] + [(x, 0.5, 0.161) for x in (0.8035, 0.7635, 0.7235, 0.6835)]
+HEIGHTS = [(x, 0.5) for x in (0.496, 0.992, 1.488, 2.638)]
+
+
+def commands(dp, probe_file, every):
+    h = fluid.smoothing_length(dp, 3)
+    layers = int(-(-2 * h // dp))
+    w = layers * dp
+    c0 = 20.0 * math.sqrt(G * H)
+    B = c0 * c0 * RHO0 / 7.0
+    probe = " ".join(f"point {x} {y} {z}" for x, y, z in PRESSURE) + " " + " ".join(f"height {x} {y}" for x, y in HEIGHTS)
+    cmds = [
+        "units si", "dimension 3", "boundary f f f", "atom_style atomic", "atom_modify map array",
+        f"lattice sc {dp} origin 0.5 0.5 0.5",
+        f"region box block {-w} {3.22 + w} {-w} {1.0 + w} {-w} 1.0 units box", "create_box 2 box",
+        f"region water block 1.992 3.22 0 1.0 0 {H} units box", "create_atoms 1 region water",
+        "region tank block 0 3.22 0 1.0 0 INF side out units box", "create_atoms 2 region tank",
+        "region obstacle block 0.6635 0.8245 0.295 0.698 0 0.161 units box", "create_atoms 2 region obstacle",
+        f"mass * {RHO0 * dp ** 3}", "fix rho all property/atom d_rho ghost yes",
+        f"variable rho0 atom {RHO0}*(1+{RHO0 * G}*({H}-z)*(z<{H})*(x>1.99)/{B})^(1/7)", "set group all d_rho v_rho0",
+        "reset_atoms id sort yes",
+        f"pair_style sphlsm/fluid {h!r} viscosity artificial 0.01 delta 0.1",
+        f"pair_coeff 1 1 {RHO0} {c0}", f"pair_coeff 2 2 {RHO0} {c0} boundary",
+        "comm_modify vel yes", f"neighbor {0.1 * h} bin", "neigh_modify every 1 delay 0 check yes",
+        "group water type 1", f"fix gravity water gravity {G} vector 0 0 -1",
+        "fix sph all sphlsm/integrate xsph 0.5 cfl 0.2",
+        f"fix probe water sphlsm/probe {every} file {probe_file} {probe} zrange 0 1.0",
+        "compute prho water property/atom d_rho", "compute rmax water reduce max c_prho",
+        "compute rmin water reduce min c_prho",
+        "thermo_style custom step time f_sph c_rmax c_rmin", "thermo 200", "run 0"]
+    return cmds, {"h": h, "c0": c0, "layers": layers}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dp", type=float, default=0.04)
+    ap.add_argument("--tend", type=float, default=2.0)
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--out", default=".")
+    ap.add_argument("--plots", action="store_true")
+    a = ap.parse_args(argv)
+    from lammps import lammps
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    cmds, info = commands(a.dp, str(out / "probes.txt"), 10)
+    args = ["-nocite", "-log", str(out / "log.lammps"), "-screen", "none"]
+    if a.mode == "kk":
+        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
+    lmp = lammps(cmdargs=args)
+    lmp.commands_list(cmds)
+    me = lmp.extract_setting("world_rank")
+    t0, steps, rmax, rmin = time.perf_counter(), 0, RHO0, RHO0
+    while lmp.get_thermo("time") < a.tend:
+        lmp.command(f"run 200 pre {'no' if steps else 'yes'} post no")
+        steps += 200
+        rmax = max(rmax, lmp.extract_compute("rmax", 0, 0))
+        rmin = min(rmin, lmp.extract_compute("rmin", 0, 0))
+    wall = time.perf_counter() - t0
+    natoms = lmp.get_natoms()
+    lmp.close()
+    if me != 0:
+        return
+    data = np.loadtxt(out / "probes.txt")
+    t, p1 = data[:, 0], data[:, 1]
+    rise = t[np.argmax(p1 > 1000.0)] if np.any(p1 > 1000.0) else float("nan")
+    dev = max(rmax / RHO0 - 1.0, 1.0 - rmin / RHO0)
+    metrics = [
+        {"name": "max_density_deviation", "value": dev, "reference": 0.0, "error": dev, "tolerance": 0.05,
+         "pass": dev <= 0.05},
+        {"name": "P1_impact_time_s", "value": float(rise), "reference": None, "error": None, "tolerance": None,
+         "pass": None},
+        {"name": "P1_peak_pressure_Pa", "value": float(p1.max()), "reference": None, "error": None, "tolerance": None,
+         "pass": None},
+    ]
+    summary = {"case": "dambreak3d", "particles": natoms, "steps": steps, "wall_s": wall, "metrics": metrics,
+               "notes": f"dp = {a.dp} m, h = {info['h']:.4g} m, c0 = {info['c0']:.3g} m/s, {info['layers']} boundary "
+                        "layers; probe series in probes.txt; steps are LAMMPS half steps; no experimental data stored"}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
+    print(f"dp {a.dp}: {natoms} particles, {steps} steps, {wall:.0f} s; density within [{rmin:.1f}, {rmax:.1f}] "
+          f"({100 * dev:.1f} %); P1 rises above 1 kPa at t = {rise:.3f} s, peak {p1.max():.0f} Pa")
+    if a.plots:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        for k in range(4):
+            axes[0].plot(t, data[:, 1 + k] / 1e3, label=f"P{k + 1} (z = {PRESSURE[k][2]} m)")
+        axes[0].set_ylabel("pressure (kPa)")
+        axes[0].legend(fontsize=7)
+        for k in range(4):
+            axes[1].plot(t, data[:, 9 + k], label=f"H at x = {HEIGHTS[k][0]} m")
+        axes[1].set_ylabel("free surface (m)")
+        axes[1].set_xlabel("time (s)")
+        axes[1].legend(fontsize=7)
+        fig.suptitle(f"SPHERIC test 2, dp = {a.dp} m")
+        fig.tight_layout()
+        fig.savefig(out / "dambreak3d_probes.png", dpi=120)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,51 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sphlsm/probe,FixSPHLSMProbe);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPHLSM_PROBE_H
+#define LMP_FIX_SPHLSM_PROBE_H
+
+#include "fix.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixSPHLSMProbe : public Fix {
+ public:
+  FixSPHLSMProbe(class LAMMPS *, int, char **);
+  ~FixSPHLSMProbe() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+
+ protected:
+  struct Point {
+    double x[3];
+  };
+  std::vector<Point> points;       // pressure probes
+  std::vector<Point> lines;        // free-surface probes: vertical lines through (x, y) (x in 2-D)
+  std::vector<double> values;      // pressures, then heights
+  double zmin, zmax, threshold;    // free-surface search range and kernel-sum threshold
+  std::string filename;
+  FILE *fp;
+  class PairSPHLSMFluid *pair;
+
+  void sample();
+  virtual void sync_host() {}
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
