@@ -19,7 +19,6 @@ histories) and, with --plots, DIR/beam_deflection.png and DIR/beam_history.png.
 import argparse
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -47,16 +46,13 @@ def first_mode(E, rho=RHO, length=LENGTH, h=H):
 
 
 def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0, dim=3):
-    from lammps import lammps
+    from sphlsm.run import instance
     omega = first_mode(E)
     nparticles = N ** (dim - 1) * (round(LENGTH * (N - 1) / H) + 1)
     gamma = 2.0 * omega * RHO * LENGTH * H ** (dim - 1) / nparticles if protocol == "relax" else 0.0
-    args = ["-nocite", "-log", "none", "-screen", "none", "-var", "N", str(N), "-var", "E", repr(E),
-            "-var", "model", model, "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
-            "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta)]
-    if mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-    lmp = lammps(cmdargs=args)
+    lmp = instance(mode, extra=["-var", "N", str(N), "-var", "E", repr(E), "-var", "model", model,
+                                "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
+                                "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta)])
     lmp.file(str(HERE / ("in.beam" if dim == 3 else "in.beam2d")))
     t0 = time.perf_counter()
     steps, history, tip, converged, failure, energy_drift = 0, [], None, None, None, None

@@ -14,9 +14,7 @@ the experiment's gate release delays the early front, SPH usually leads).
 """
 
 import argparse
-import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -27,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
+from sphlsm.run import instance, metric, write_summary  # noqa: E402
 
 A, G = 0.1, 9.81
 MARTIN_MOYCE = [(0.41, 1.11), (0.84, 1.23), (1.19, 1.44), (1.43, 1.67), (1.63, 1.89), (1.82, 2.11), (1.97, 2.33),
@@ -42,17 +41,13 @@ def front(lmp, dp):
 
 
 def run(n, mode="plain"):
-    from lammps import lammps
     dp = A / n
     c0 = 10 * math.sqrt(2 * G * A)
     cmds, info = fluid.tank(5 * A, 2 * A, 2.5 * A, dp, dim=2, c0=c0, g=G, viscosity="artificial 0.01",
                             pair_args="delta 0.1", water_width=A)
     cmds += ["fix gravity water gravity 9.81 vector 0 -1 0", "fix sph all sphlsm/integrate xsph 0.5",
              "fix 2d all enforce2d", "thermo 1000", "run 0"]
-    args = ["-nocite", "-log", "none", "-screen", "none"]
-    if mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-    lmp = lammps(cmdargs=args)
+    lmp = instance(mode)
     lmp.commands_list(cmds)
     scale = math.sqrt(2 * G / A)
     t0, steps, rows = time.perf_counter(), 0, []
@@ -80,18 +75,14 @@ def main(argv=None):
         r = run(n, a.mode)
         runs.append(r)
         for row in r["rows"]:
-            metrics.append({"name": f"front_n{n}_T{row['T']:.2f}", "value": row["Z"], "reference": row["Z_ref"],
-                            "error": row["error"], "tolerance": 0.10, "pass": abs(row["error"]) <= 0.10})
+            metrics.append(metric(f"front_n{n}_T{row['T']:.2f}", row["Z"], row["Z_ref"], row["error"], 0.10))
         print(f"n = {n} across (dp = {r['dp']:.4g} m, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s):")
         for row in r["rows"]:
             print(f"  T = {row['T']:.2f}  Z = {row['Z']:.3f}  Martin & Moyce {row['Z_ref']:.2f}  {100 * row['error']:+.1f} %")
-    summary = {"case": "dambreak2d", "particles": max(r["particles"] for r in runs),
-               "steps": sum(r["steps"] for r in runs), "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
-               "notes": "front = foremost particle within 2 dp of the floor plus dp/2; steps are LAMMPS half steps"}
+    summary = write_summary(a.out, "dambreak2d", runs, metrics,
+                            "front = foremost particle within 2 dp of the floor plus dp/2; steps are LAMMPS half steps")
     if a.out:
         out = Path(a.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
         if a.plots:
             import matplotlib
             matplotlib.use("Agg")

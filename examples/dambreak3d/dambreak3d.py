@@ -21,9 +21,7 @@ result: compare them with the experiment's (not stored here).
 """
 
 import argparse
-import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -34,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
+from sphlsm.run import instance, metric, write_summary  # noqa: E402
 
 G, RHO0, H = 9.81, 1000.0, 0.55
 PRESSURE = [(0.8245, 0.5, z) for z in (0.021, 0.061, 0.101, 0.141)] + [(x, 0.5, 0.161) for x in (0.8035, 0.7635, 0.7235, 0.6835)]
@@ -77,14 +76,10 @@ def main(argv=None):
     ap.add_argument("--out", default=".")
     ap.add_argument("--plots", action="store_true")
     a = ap.parse_args(argv)
-    from lammps import lammps
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     cmds, info = commands(a.dp, str(out / "probes.txt"), 10)
-    args = ["-nocite", "-log", str(out / "log.lammps"), "-screen", "none"]
-    if a.mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-    lmp = lammps(cmdargs=args)
+    lmp = instance(a.mode, log=out / "log.lammps")
     lmp.commands_list(cmds)
     me = lmp.extract_setting("world_rank")
     t0, steps, rmax, rmin = time.perf_counter(), 0, RHO0, RHO0
@@ -102,18 +97,12 @@ def main(argv=None):
     t, p1 = data[:, 0], data[:, 1]
     rise = t[np.argmax(p1 > 1000.0)] if np.any(p1 > 1000.0) else float("nan")
     dev = max(rmax / RHO0 - 1.0, 1.0 - rmin / RHO0)
-    metrics = [
-        {"name": "max_density_deviation", "value": dev, "reference": 0.0, "error": dev, "tolerance": 0.05,
-         "pass": dev <= 0.05},
-        {"name": "P1_impact_time_s", "value": float(rise), "reference": None, "error": None, "tolerance": None,
-         "pass": None},
-        {"name": "P1_peak_pressure_Pa", "value": float(p1.max()), "reference": None, "error": None, "tolerance": None,
-         "pass": None},
-    ]
-    summary = {"case": "dambreak3d", "particles": natoms, "steps": steps, "wall_s": wall, "metrics": metrics,
-               "notes": f"dp = {a.dp} m, h = {info['h']:.4g} m, c0 = {info['c0']:.3g} m/s, {info['layers']} boundary "
-                        "layers; probe series in probes.txt; steps are LAMMPS half steps; no experimental data stored"}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
+    metrics = [metric("max_density_deviation", dev, 0.0, dev, 0.05),
+               metric("P1_impact_time_s", float(rise), None, None, None),
+               metric("P1_peak_pressure_Pa", float(p1.max()), None, None, None)]
+    write_summary(out, "dambreak3d", [{"particles": natoms, "steps": steps, "wall_s": wall}], metrics,
+                  f"dp = {a.dp} m, h = {info['h']:.4g} m, c0 = {info['c0']:.3g} m/s, {info['layers']} boundary "
+                  "layers; probe series in probes.txt; steps are LAMMPS half steps; no experimental data stored")
     print(f"dp {a.dp}: {natoms} particles, {steps} steps, {wall:.0f} s; density within [{rmin:.1f}, {rmax:.1f}] "
           f"({100 * dev:.1f} %); P1 rises above 1 kPa at t = {rise:.3f} s, peak {p1.max():.0f} Pa")
     if a.plots:

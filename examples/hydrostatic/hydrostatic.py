@@ -14,8 +14,6 @@ the free surface (the mean height of the top layer) in particle spacings
 """
 
 import argparse
-import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -26,20 +24,17 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
+from sphlsm.run import instance, metric, write_summary  # noqa: E402
 
 DEPTH, WIDTH, HEIGHT, G, RHO0 = 0.55, 1.0, 0.7, 9.81, 1000.0
 
 
 def run(dp, dim=3, tend=2.0, mode="plain"):
-    from lammps import lammps
     cmds, info = fluid.tank(WIDTH, DEPTH, HEIGHT, dp, dim=dim, g=G, viscosity="laminar 1e-6", pair_args="delta 0.1")
     down = "0 0 -1" if dim == 3 else "0 -1 0"
     cmds += [f"fix gravity water gravity {G} vector {down}", "fix sph all sphlsm/integrate",
              "thermo_style custom step time f_sph f_sph[2] f_sph[3]", "thermo 200", "run 0"]
-    args = ["-nocite", "-log", "none", "-screen", "none"]
-    if mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-    lmp = lammps(cmdargs=args)
+    lmp = instance(mode)
     lmp.commands_list(cmds)
     zc = 2 if dim == 3 else 1
     h = info["h"]
@@ -92,20 +87,13 @@ def main(argv=None):
         r = run(dp, dim=a.dim, tend=a.tend, mode=a.mode)
         runs.append(r)
         tag = f"dp{dp:g}"
-        metrics.append({"name": f"pressure_l2_{tag}", "value": r["pressure_l2"], "reference": 0.0,
-                        "error": r["pressure_l2"], "tolerance": 0.02, "pass": r["pressure_l2"] <= 0.02})
-        metrics.append({"name": f"surface_drift_{tag}", "value": r["surface_drift_dp"], "reference": 0.0,
-                        "error": r["surface_drift_dp"], "tolerance": 0.5, "pass": abs(r["surface_drift_dp"]) <= 0.5})
+        metrics.append(metric(f"pressure_l2_{tag}", r["pressure_l2"], 0.0, r["pressure_l2"], 0.02))
+        metrics.append(metric(f"surface_drift_{tag}", r["surface_drift_dp"], 0.0, r["surface_drift_dp"], 0.5))
         print(f"dp {dp:g} ({a.dim}-D, h {r['h']:.4g}, c0 {r['c0']:.3g}): pressure L2 error {100 * r['pressure_l2']:.2f} %, "
               f"surface drift {r['surface_drift_dp']:+.3f} dp, {r['particles']} particles, {r['steps']} steps, "
               f"{r['wall_s']:.1f} s", flush=True)
-    summary = {"case": "hydrostatic", "particles": max(r["particles"] for r in runs),
-               "steps": sum(r["steps"] for r in runs), "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
-               "notes": "errors are fractions (pressure) and particle spacings (surface); steps are LAMMPS half steps"}
-    if a.out:
-        Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
-    return summary
+    return write_summary(a.out, "hydrostatic", runs, metrics,
+                         "errors are fractions (pressure) and particle spacings (surface); steps are LAMMPS half steps")
 
 
 if __name__ == "__main__":

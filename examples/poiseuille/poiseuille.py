@@ -21,9 +21,7 @@ layer (DBC and laminar viscosity).
 """
 
 import argparse
-import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -34,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
+from sphlsm.run import instance, metric, write_summary  # noqa: E402
 
 L, NU, F, RHO0 = 1.0e-3, 1.0e-6, 2.0e-4, 1000.0
 UMAX = F * L * L / (8 * NU)
@@ -73,11 +72,7 @@ def commands(n):
 
 
 def run(n, tend=1.0, mode="plain", times=(0.05, 0.2)):
-    from lammps import lammps
-    args = ["-nocite", "-log", "none", "-screen", "none"]
-    if mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-    lmp = lammps(cmdargs=args)
+    lmp = instance(mode)
     cmds, h = commands(n)
     lmp.commands_list(cmds)
     checkpoints = sorted(set(list(times) + [tend]))
@@ -114,17 +109,11 @@ def main(argv=None):
         runs.append(r)
         for t, e in r["errors"].items():
             tol = 0.03 if n >= 80 else 0.10
-            metrics.append({"name": f"velocity_l2_n{n}_t{t:g}", "value": e, "reference": 0.0, "error": e,
-                            "tolerance": tol, "pass": e <= tol})
+            metrics.append(metric(f"velocity_l2_n{n}_t{t:g}", e, 0.0, e, tol))
         print(f"n = {n:3d} across: " + ", ".join(f"L2 {100 * e:.2f} % at t = {t:g} s" for t, e in r["errors"].items())
               + f"; {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s", flush=True)
-    summary = {"case": "poiseuille", "particles": max(r["particles"] for r in runs),
-               "steps": sum(r["steps"] for r in runs), "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
-               "notes": "tolerance 3 % at n >= 80 across, 10 % coarser; steps are LAMMPS half steps"}
-    if a.out:
-        Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
-    return summary
+    return write_summary(a.out, "poiseuille", runs, metrics,
+                         "tolerance 3 % at n >= 80 across, 10 % coarser; steps are LAMMPS half steps")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,53 @@
+"""fix sphlsm/probe: in water at rest the interpolated pressure at a point is
+rho0 g (H - z) and the free-surface height along a vertical line is H (2-D
+and 3-D tanks, plain/kk/2 ranks); bad input is refused."""
+
+import numpy as np
+import pytest
+
+import harness
+from sphlsm import fluid
+
+DP, DEPTH, G = 0.02, 0.3, 9.81
+
+
+def tank(dim, tmp_path):
+    cmds, info = fluid.tank(0.4, DEPTH, 0.45, DP, dim=dim, g=G, pair_args="delta 0.1", length=8 * DP)
+    down = "0 -1 0" if dim == 2 else "0 0 -1"
+    if dim == 3:
+        probes = "point 0.2 0.08 0.1 point 0.2 0.08 0.2 height 0.2 0.08 height 0.31 0.05"
+    else:
+        probes = "point 0.2 0.1 point 0.2 0.2 height 0.2 height 0.31"
+    cmds += [f"fix gravity water gravity {G} vector {down}", "fix sph all sphlsm/integrate",
+             f"fix probe water sphlsm/probe 10 file {tmp_path}/probes.txt {probes} zrange 0 0.45",
+             "variable p1 equal f_probe[1]", "variable p2 equal f_probe[2]", "variable h1 equal f_probe[3]",
+             "variable h2 equal f_probe[4]", "run 20"]
+    return cmds
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_probes_in_water_at_rest(mode, dim, tmp_path):
+    res = harness.run(mode, tank(dim, tmp_path), variables=["p1", "p2", "h1", "h2"]).check()
+    v = res.variables
+    assert v["p1"] == pytest.approx(1000 * G * (DEPTH - 0.1), rel=0.03)
+    assert v["p2"] == pytest.approx(1000 * G * (DEPTH - 0.2), rel=0.03)
+    assert v["h1"] == pytest.approx(DEPTH, abs=0.5 * DP)
+    assert v["h2"] == pytest.approx(DEPTH, abs=0.5 * DP)
+    data = np.loadtxt(tmp_path / "probes.txt")    # written by rank 0
+    assert data.shape == (3, 5)    # setup + every 10 of 20 steps: time, 2 pressures, 2 heights
+    assert data[-1, 1] == pytest.approx(v["p1"], rel=1e-9)
+
+
+@pytest.mark.parametrize("args, message", [
+    ("0 point 0 0", "interval must be > 0, got 0"),
+    ("10", "Illegal fix sphlsm/probe command: missing argument"),
+    ("10 file x.txt", "needs at least one 'point' or 'height'"),
+    ("10 point 0.1 0.1 threshold 1.5", "threshold must be in (0, 1), got 1.5"),
+    ("10 height 0.1 zrange 1 0", "zrange needs zmin < zmax, got 1 0"),
+    ("10 point 0.1 0.1 size 3", "Unknown fix sphlsm/probe keyword size"),
+])
+def test_bad_input(args, message, tmp_path):
+    cmds = tank(2, tmp_path)
+    cmds = [c if not c.startswith("fix probe") else f"fix probe water sphlsm/probe {args}" for c in cmds]
+    res = harness.run("plain", cmds)
+    assert res.error is not None and message in res.error, res.error
