@@ -22,17 +22,17 @@ Metrics (ratio = ours/peer, higher is better):
 import argparse
 import json
 import os
-import platform
 import re
 import statistics
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve()
+sys.path.insert(0, str(HERE.parent))
+
+import common  # noqa: E402
 DP, RHO0, C0 = 0.01, 1000.0, 20.0
 
 
@@ -60,7 +60,7 @@ def block(n, peer, pair_args="viscosity laminar 1e-6", integ_args="xsph 0.5"):
 def worker(tasks, reps, kk, logdir):
     """tasks: list of [name, n, peer, pair_args, integ_args, steps]"""
     from lammps import lammps
-    args = ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"] if kk else [])
+    args = common.lammps_args(kk)
     out = {t[0]: [] for t in tasks}
     for rep in range(reps):
         for name, n, peer, pair_args, integ_args, steps in tasks:
@@ -72,23 +72,13 @@ def worker(tasks, reps, kk, logdir):
             lmp.close()
             if me == 0:
                 out[name].append(loop_time(log))
-    lib.lammps_kokkos_finalize()    # not lmp.finalize(): it would end this Python too
-    lib.lammps_mpi_finalize()
+    common.finalize(lib)
     return out
 
 
 def variant(tasks, reps, kk=False, ranks=1):
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, str(HERE), "--worker", json.dumps(tasks), "--reps", str(reps), "--logdir", tmp]
-        cmd += ["--kk"] if kk else []
-        if ranks > 1:
-            cmd = ["mpirun", "-np", str(ranks), "--bind-to", "none"] + cmd
-        env = dict(os.environ, OMP_NUM_THREADS="2" if kk else "1", OMP_PROC_BIND="false")
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
-        if proc.returncode != 0:
-            raise RuntimeError(f"variant failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
-        res = json.loads(proc.stdout.strip().splitlines()[-1])
-    # median time per step of each task
+    """Median time per step of each task."""
+    res = common.run_variant(HERE, [json.dumps(tasks), "--reps", str(reps)], kk, ranks)
     return {name: statistics.median(t / s for t, s in runs) for name, runs in res.items()}
 
 
@@ -107,7 +97,7 @@ def main():
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out")
-    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--worker", help=argparse.SUPPRESS)    # JSON list of tasks
     ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--logdir", help=argparse.SUPPRESS)
     a = ap.parse_args()
@@ -151,18 +141,13 @@ def main():
     x = np.log([m ** 3 for m in sizes])
     y = np.log([scale[f"n{m}"] for m in sizes])
     slope = float(np.polyfit(x, y, 1)[0])
-    result = {"bench": "fluid", "machine": f"{platform.node()} {platform.machine()} {os.cpu_count()} cores",
+    result = {"bench": "fluid", "machine": common.machine(),
               "block": f"{n}^3 = {natoms} particles, {npairs} pairs within 3 dp", "steps": steps, "reps": a.reps,
               "metrics": metrics,
               "scaling": {"particles": [m ** 3 for m in sizes], "s_per_step": [scale[f"n{m}"] for m in sizes],
                           "slope": slope}}
     metrics.append({"name": "scaling_slope", "ours": slope, "peer": 1.0, "unit": "d log t / d log N"})
-    for m in metrics:
-        m["ratio"] = m["ours"] / m["peer"]
-    if a.out:
-        Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "bench.json").write_text(json.dumps(result, indent=2))
-    print(json.dumps(result, indent=2))
+    common.write(a.out, result)
     return 0
 
 

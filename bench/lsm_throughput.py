@@ -16,15 +16,15 @@ Variants: plain 1 rank, plain 2 MPI ranks, /kk with 2 OpenMP threads.
 import argparse
 import json
 import os
-import platform
 import re
 import statistics
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve()
+sys.path.insert(0, str(HERE.parent))
+
+import common  # noqa: E402
 
 
 def bond_time(logfile):
@@ -49,7 +49,7 @@ def worker(n, steps, reps, kk, logdir):
         "harmonic": dict(bond_style="harmonic", solid=False,
                          bond_coeffs=[f"bond_coeff 1 {k} {L}", f"bond_coeff 2 {k} {2 ** 0.5 * L}"]),
     }
-    args = ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"] if kk else [])
+    args = common.lammps_args(kk)
     out = {name: [] for name in styles}
     nbonds = 0
     for rep in range(reps):
@@ -66,22 +66,12 @@ def worker(n, steps, reps, kk, logdir):
             lmp.close()
             if me == 0:
                 out[name].append(nbonds * steps / bond_time(log))
-    lib.lammps_kokkos_finalize()    # not lmp.finalize(): it would end this Python too
-    lib.lammps_mpi_finalize()
+    common.finalize(lib)
     return out, nbonds
 
 
 def variant(label, n, steps, reps, kk=False, ranks=1):
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, str(HERE), "--worker", "--n", str(n), "--steps", str(steps), "--reps", str(reps),
-               "--logdir", tmp] + (["--kk"] if kk else [])
-        if ranks > 1:
-            cmd = ["mpirun", "-np", str(ranks), "--bind-to", "none"] + cmd
-        env = dict(os.environ, OMP_NUM_THREADS="2" if kk else "1", OMP_PROC_BIND="false")
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
-        if proc.returncode != 0:
-            raise RuntimeError(f"{label} failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
-        res = json.loads(proc.stdout.strip().splitlines()[-1])
+    res = common.run_variant(HERE, ["--n", str(n), "--steps", str(steps), "--reps", str(reps)], kk, ranks)
     return {k: statistics.median(v) for k, v in res["rates"].items()}, res["nbonds"]
 
 
@@ -119,15 +109,9 @@ def main():
                             "unit": unit})
     for model in ("cell", "paper"):
         metrics.append({"name": f"{model}_kk_2threads_vs_plain_2ranks", "ours": kk[model], "peer": mpi[model], "unit": unit})
-    for m in metrics:
-        m["ratio"] = m["ours"] / m["peer"]
-    result = {"bench": "lsm_throughput", "machine": f"{platform.node()} {platform.processor() or platform.machine()} "
-              f"{os.cpu_count()} cores", "lattice": f"{a.n}^3 = {a.n ** 3} particles, {nb} connections",
-              "steps": a.steps, "reps": a.reps, "metrics": metrics}
-    if a.out:
-        Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "bench.json").write_text(json.dumps(result, indent=2))
-    print(json.dumps(result, indent=2))
+    common.write(a.out, {"bench": "lsm_throughput", "machine": common.machine(),
+                         "lattice": f"{a.n}^3 = {a.n ** 3} particles, {nb} connections", "steps": a.steps,
+                         "reps": a.reps, "metrics": metrics})
     return 0
 
 

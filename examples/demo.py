@@ -9,6 +9,7 @@ stored in doc/beam.md, with its plots in doc/img/.  Later issues turn this
 into the whale scene.
 """
 
+import os
 import sys
 from pathlib import Path
 
@@ -19,9 +20,10 @@ import beam  # noqa: E402
 
 if __name__ == "__main__":
     print("SPH-LSM demo: the seed's cantilever against Timoshenko beam theory (kappa = 5/6)\n")
-    print("live, 4 particles across, quasi-static protocol:")
-    beam.main(["--N", "4", "--E", "1e7", "1e8", "--model", "cell", "paper", "--protocol", "relax"]
-              + sys.argv[1:])
+    out = Path(os.environ.get("SPHLSM_RESULTS", ROOT / "build/results")) / "demo"
+    print(f"live, 4 particles across, quasi-static protocol (plots in {out}):")
+    beam.main(["--N", "4", "--E", "1e7", "1e8", "--model", "cell", "paper", "--protocol", "relax", "--plots",
+               "--out", str(out)] + sys.argv[1:])
     table = ROOT / "doc/beam.md"
     if table.exists():
         print(f"\nfull table, stored from `tools/devenv validate beam` ({table.relative_to(ROOT)}):\n")

@@ -47,3 +47,15 @@ def test_bench_quick(tmp_path):
     for m in b["metrics"]:
         assert set(m) == {"name", "ours", "peer", "unit", "ratio"}
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == m["ours"] / m["peer"]
+
+
+def test_fluid_bench_quick(tmp_path):
+    proc = run(ROOT / "bench/fluid.py", "--quick", "--out", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    b = json.loads((tmp_path / "bench.json").read_text())
+    names = {m["name"] for m in b["metrics"]}
+    assert {"pairs_per_s_plain_2ranks", "pairs_per_s_kk_2threads", "particle_steps_per_s_plain_2ranks",
+            "cost_xsph", "cost_delta", "scaling_slope"} <= names
+    for m in b["metrics"]:
+        assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == pytest.approx(m["ours"] / m["peer"])
+    assert 0.5 < b["scaling"]["slope"] < 1.5

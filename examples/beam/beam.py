@@ -11,7 +11,9 @@ Protocols (in.beam):
            particle, critical for the first bending mode; run until the tip
            moves less than 1e-6 of its deflection per 1/20 of that mode's
            period.  Same static answer, far fewer steps for fine lattices.
-  auto     dynamic up to 6 particles across, relax above.
+  auto     dynamic up to 6 particles across, relax above; relax for the paper
+           model (its time step is 5x smaller; both protocols give the same
+           deflection: 0.3807 and 0.4550/0.4551 mm at 4 and 6 across).
 Writes DIR/summary.json (validation format), DIR/beam.json (all runs, tip
 histories) and, with --plots, DIR/beam_deflection.png and DIR/beam_history.png.
 """
@@ -165,7 +167,7 @@ def main(argv=None):
             for N in a.N:
                 if model == "paper" and a.paper_max_N and N > a.paper_max_N:
                     continue
-                protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 else "relax")
+                protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 and model == "cell" else "relax")
                 zeta = a.paper_zeta if model == "paper" else a.zeta
                 r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta, dim=a.dim)
                 r["reference"] = timoshenko(E=E, dim=a.dim)

@@ -75,7 +75,11 @@ def main(argv=None):
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--out", default=".")
     ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--replot", action="store_true", help="only plot OUT/probes.txt of an earlier run")
     a = ap.parse_args(argv)
+    if a.replot:
+        plot(np.loadtxt(Path(a.out) / "probes.txt"), a.dp, Path(a.out))
+        return
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     cmds, info = commands(a.dp, str(out / "probes.txt"), 10)
@@ -90,9 +94,14 @@ def main(argv=None):
         rmin = min(rmin, lmp.extract_compute("rmin", 0, 0))
     wall = time.perf_counter() - t0
     natoms = lmp.get_natoms()
+    lib = lmp.lib
     lmp.close()
-    if me != 0:
-        return
+    if me == 0:
+        report(a, out, natoms, steps, wall, rmin, rmax, info)
+    lib.lammps_mpi_finalize()    # every rank, after rank 0 has written: mpirun must not cut rank 0 short
+
+
+def report(a, out, natoms, steps, wall, rmin, rmax, info):
     data = np.loadtxt(out / "probes.txt")
     t, p1 = data[:, 0], data[:, 1]
     rise = t[np.argmax(p1 > 1000.0)] if np.any(p1 > 1000.0) else float("nan")
@@ -106,22 +115,27 @@ def main(argv=None):
     print(f"dp {a.dp}: {natoms} particles, {steps} steps, {wall:.0f} s; density within [{rmin:.1f}, {rmax:.1f}] "
           f"({100 * dev:.1f} %); P1 rises above 1 kPa at t = {rise:.3f} s, peak {p1.max():.0f} Pa")
     if a.plots:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-        for k in range(4):
-            axes[0].plot(t, data[:, 1 + k] / 1e3, label=f"P{k + 1} (z = {PRESSURE[k][2]} m)")
-        axes[0].set_ylabel("pressure (kPa)")
-        axes[0].legend(fontsize=7)
-        for k in range(4):
-            axes[1].plot(t, data[:, 9 + k], label=f"H at x = {HEIGHTS[k][0]} m")
-        axes[1].set_ylabel("free surface (m)")
-        axes[1].set_xlabel("time (s)")
-        axes[1].legend(fontsize=7)
-        fig.suptitle(f"SPHERIC test 2, dp = {a.dp} m")
-        fig.tight_layout()
-        fig.savefig(out / "dambreak3d_probes.png", dpi=120)
+        plot(data, a.dp, out)
+
+
+def plot(data, dp, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t = data[:, 0]
+    fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for k in range(4):
+        axes[0].plot(t, data[:, 1 + k] / 1e3, label=f"P{k + 1} (z = {PRESSURE[k][2]} m)")
+    axes[0].set_ylabel("pressure (kPa)")
+    axes[0].legend(fontsize=7)
+    for k in range(4):
+        axes[1].plot(t, data[:, 9 + k], label=f"H at x = {HEIGHTS[k][0]} m")
+    axes[1].set_ylabel("free surface (m)")
+    axes[1].set_xlabel("time (s)")
+    axes[1].legend(fontsize=7)
+    fig.suptitle(f"SPHERIC test 2, dp = {dp} m")
+    fig.tight_layout()
+    fig.savefig(out / "dambreak3d_probes.png", dpi=120)
 
 
 if __name__ == "__main__":

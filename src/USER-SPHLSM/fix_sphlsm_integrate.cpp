@@ -16,7 +16,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_sphlsm_solid.h"
 #include "force.h"
 #include "integrate.h"
 #include "modify.h"
