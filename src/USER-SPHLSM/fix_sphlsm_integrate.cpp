@@ -165,11 +165,12 @@ void FixSPHLSMIntegrate::end_of_step()
 }
 
 /* ----------------------------------------------------------------------
-   x^{n+1/2} = x^n + dt/2 (v^n + eps xsph^n), v^{n+1/2} = v^n + dt/2 a^n,
-   rho^{n+1/2} = rho^n + dt/2 drho^n; rho^n and v^n kept for the corrector
+   PHASE 0, predictor: x, v, rho to n+1/2 with the forces at n, keeping
+   rho^n and v^n; PHASE 1, corrector: to n+1 with the forces at n+1/2
+   (formulas: sphlsm_physics.h, sph_predict, sph_correct, sph_density_*)
 ------------------------------------------------------------------------- */
 
-void FixSPHLSMIntegrate::predictor()
+template <int PHASE> void FixSPHLSMIntegrate::advance()
 {
   pair->sync_arrays_host();
   double **x = atom->x;
@@ -183,64 +184,33 @@ void FixSPHLSMIntegrate::predictor()
   const int *type = atom->type;
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
-  const double dth = 0.5 * dt_full;
+  const double dt = dt_full;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
     const int t = type[i];
-    for (int d = 0; d < 3; d++) v_n[i][d] = v[i][d];
-    rho_n[i] = rho[i];
-    if (pair->rest_density(t) > 0.0) rho[i] += dth * pair->drho[i];    // fluid and boundary types
-    if (pair->is_boundary(t)) {
-      rho[i] = MAX(rho[i], pair->rest_density(t));    // DualSPHysics' DBC: no suction
-      continue;                                          // moved by fix move or fixed
-    }
-    const double dtfm = dth / (rmass ? rmass[i] : mass[t]);
-    const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
-    for (int d = 0; d < 3; d++) {
-      x[i][d] += dth * (v[i][d] + eps * pair->xsph[i][d]);
-      v[i][d] += dtfm * f[i][d];
-    }
-  }
-}
-
-/* ----------------------------------------------------------------------
-   v^{n+1} = v^n + dt a^{n+1/2}, x^{n+1} = x^{n+1/2} + dt/2 (v^{n+1} + eps xsph),
-   rho^{n+1} = rho^n (2 - e)/(2 + e), e = -dt drho/rho at n+1/2
-------------------------------------------------------------------------- */
-
-void FixSPHLSMIntegrate::corrector()
-{
-  pair->sync_arrays_host();
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double *rho = atom->dvector[irho];
-  const double *rho_n = atom->dvector[irho_n];
-  double **v_n = atom->darray[iv_n];
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const int *type = atom->type;
-  const int *amask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const double dt = dt_full, dth = 0.5 * dt_full;
-
-  for (int i = 0; i < nlocal; i++) {
-    if (!(amask[i] & groupbit)) continue;
-    const int t = type[i];
-    if (pair->rest_density(t) > 0.0) rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
-    if (pair->is_boundary(t)) {
-      rho[i] = MAX(rho[i], pair->rest_density(t));
+    const bool has_rho = pair->rest_density(t) > 0.0;    // fluid and boundary types
+    if (PHASE == 0) {
+      for (int d = 0; d < 3; d++) v_n[i][d] = v[i][d];
+      rho_n[i] = rho[i];
+      if (has_rho) rho[i] += 0.5 * dt * pair->drho[i];
+    } else if (has_rho)
+      rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
+    if (pair->is_boundary(t)) {    // moved by fix move, or fixed
+      rho[i] = phys::sph_boundary_density(rho[i], pair->rest_density(t));
       continue;
     }
-    const double dtfm = dt / (rmass ? rmass[i] : mass[t]);
+    const double minv = 1.0 / (rmass ? rmass[i] : mass[t]);
     const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
-      v[i][d] = v_n[i][d] + dtfm * f[i][d];
-      x[i][d] += dth * (v[i][d] + eps * pair->xsph[i][d]);
+      if (PHASE == 0) phys::sph_predict(x[i][d], v[i][d], f[i][d] * minv, pair->xsph[i][d], eps, dt);
+      else phys::sph_correct(x[i][d], v[i][d], v_n[i][d], f[i][d] * minv, pair->xsph[i][d], eps, dt);
     }
   }
 }
+
+template void FixSPHLSMIntegrate::advance<0>();
+template void FixSPHLSMIntegrate::advance<1>();
 
 /* ----------------------------------------------------------------------
    dt = min(C min(dt_f, dt_cv, dt_nu), dt_LSM), seed section III-D and Eqs. 23-25

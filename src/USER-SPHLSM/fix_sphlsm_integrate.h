@@ -48,8 +48,9 @@ class FixSPHLSMIntegrate : public Fix {
   int irho, irho_n, iv_n;
   class PairSPHLSMFluid *pair;
 
-  virtual void predictor();
-  virtual void corrector();
+  virtual void predictor() { advance<0>(); }
+  virtual void corrector() { advance<1>(); }
+  template <int PHASE> void advance();
   virtual void compute_dt();
   virtual void compute_dt_fluid(double &dt_force, double &dt_acoustic);
   void combine_dt(double dt_force, double dt_acoustic);

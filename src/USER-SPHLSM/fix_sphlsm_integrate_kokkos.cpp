@@ -52,7 +52,7 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
    PHASE 0: predictor, PHASE 1: corrector (see the plain fix for the equations)
 ------------------------------------------------------------------------- */
 
-template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<DeviceType>::update()
+template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<DeviceType>::advance_kk()
 {
   atomKK->sync(execution_space, READ);
   auto x = atomKK->k_x.view<DeviceType>();
@@ -68,7 +68,7 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto xsph = kpair->d_xsph;
   auto props = kpair->d_props;
   const int ir = irho, irn = irho_n, rmass_flag = atom->rmass_flag, bit = groupbit;
-  const double dt = dt_full, dth = 0.5 * dt_full, eps_xsph = epsilon_xsph;
+  const double dt = dt_full, eps_xsph = epsilon_xsph;
 
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
     if (!(mask(i) & bit)) return;
@@ -77,23 +77,18 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
     if (PHASE == 0) {
       for (int d = 0; d < 3; d++) v_n(i, d) = v(i, d);
       dvector(irn, i) = dvector(ir, i);
-      if (has_rho) dvector(ir, i) += dth * drho(i);
+      if (has_rho) dvector(ir, i) += 0.5 * dt * drho(i);
     } else if (has_rho)
       dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
-    if (p.boundary) {
-      if (dvector(ir, i) < p.rho0) dvector(ir, i) = p.rho0;    // DualSPHysics' DBC: no suction
+    if (p.boundary) {    // moved by fix move, or fixed
+      dvector(ir, i) = phys::sph_boundary_density(double(dvector(ir, i)), p.rho0);
       return;
     }
-    const double m = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
+    const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
     const double eps = (p.fluid && !p.boundary) ? eps_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
-      if (PHASE == 0) {
-        x(i, d) += dth * (v(i, d) + eps * xsph(i, d));
-        v(i, d) += dth * f(i, d) / m;
-      } else {
-        v(i, d) = v_n(i, d) + dt * f(i, d) / m;
-        x(i, d) += dth * (v(i, d) + eps * xsph(i, d));
-      }
+      if (PHASE == 0) phys::sph_predict(x(i, d), v(i, d), double(f(i, d)) * minv, xsph(i, d), eps, dt);
+      else phys::sph_correct(x(i, d), v(i, d), v_n(i, d), double(f(i, d)) * minv, xsph(i, d), eps, dt);
     }
   });
   atomKK->modified(execution_space, WRITTEN);
@@ -101,12 +96,12 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::predictor()
 {
-  update<0>();
+  advance_kk<0>();
 }
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::corrector()
 {
-  update<1>();
+  advance_kk<1>();
 }
 
 /* ---------------------------------------------------------------------- */

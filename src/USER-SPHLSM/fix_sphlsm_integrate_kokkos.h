@@ -37,7 +37,7 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void predictor() override;
   void corrector() override;
   void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
-  template <int PHASE> void update();
+  template <int PHASE> void advance_kk();
 };
 
 }    // namespace LAMMPS_NS

@@ -437,6 +437,28 @@ namespace phys {
     else visc_diff(IntC<KERNEL_WENDLAND>());
   }
 
+  /// Symplectic predictor of DualSPHysics for one component of one particle:
+  /// x^{n+1/2} = x^n + dt/2 (v^n + eps xsph^n), v^{n+1/2} = v^n + dt/2 a^n.
+  template <class T, class R> SPHLSM_INLINE void sph_predict(R &&x, R &&v, T a, T xsph, T eps, T dt)
+  {
+    x += T(0.5) * dt * (v + eps * xsph);
+    v += T(0.5) * dt * a;
+  }
+
+  /// Symplectic corrector for one component: v^{n+1} = v^n + dt a^{n+1/2},
+  /// x^{n+1} = x^{n+1/2} + dt/2 (v^{n+1} + eps xsph^{n+1/2}).
+  template <class T, class R> SPHLSM_INLINE void sph_correct(R &&x, R &&v, T v_n, T a, T xsph, T eps, T dt)
+  {
+    v = v_n + dt * a;
+    x += T(0.5) * dt * (v + eps * xsph);
+  }
+
+  /// Density of DualSPHysics' dynamic boundary particles: never below rho0 (no suction).
+  template <class T> SPHLSM_INLINE T sph_boundary_density(T rho, T rho0)
+  {
+    return rho < rho0 ? rho0 : rho;
+  }
+
   /// Symplectic density update of DualSPHysics' corrector:
   /// rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -(drho/rho)^{n+1/2} dt.
   template <class T> SPHLSM_INLINE T sph_density_corrector(T rho_n, T drho_half, T rho_half, T dt)
