@@ -14,7 +14,7 @@ import harness
 ROOT = Path(os.environ.get("SPHLSM_ROOT", Path(__file__).resolve().parents[1]))
 PLUGIN = ROOT / "build/plugin/sphlsmplugin.so"
 STYLES = [("bond", "sphlsm/spring"), ("fix", "sphlsm/solid"), ("pair", "sphlsm/fluid"), ("fix", "sphlsm/integrate"),
-          ("fix", "sphlsm/probe")]
+          ("fix", "sphlsm/probe"), ("fix", "sphlsm/interface")]
 SUFFIXES = ["", "/kk", "/kk/device", "/kk/host"]
 
 

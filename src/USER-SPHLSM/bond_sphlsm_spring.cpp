@@ -449,6 +449,17 @@ void BondSPHLSMSpring::set_material(int itype, const LSMMaterial &m)
   check_pending = 1;
 }
 
+/* ----------------------------------------------------------------------
+   true if two atom types have the same elastic constants (fix sphlsm/interface)
+------------------------------------------------------------------------- */
+
+bool BondSPHLSMSpring::same_material(int t1, int t2) const
+{
+  const int n = material.size();
+  if (t1 >= n || t2 >= n) return t1 >= n && t2 >= n;
+  return std::memcmp(&material[t1], &material[t2], sizeof(LSMMaterial)) == 0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void BondSPHLSMSpring::grow_cosine_sum(int n)

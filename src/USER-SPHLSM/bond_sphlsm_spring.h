@@ -48,6 +48,7 @@ class BondSPHLSMSpring : public Bond {
   void request_dt(int flag) { dt_flag = flag; }
   double dt_squared_min() const { return dt2_min; }    // this rank, last compute()
   double rest_length(int btype) const { return r0[btype]; }
+  bool same_material(int t1, int t2) const;
   static constexpr const char *CELL_PROPERTY = "sphlsm_cell";    // i2_ array of corner tags
 
  protected:

@@ -189,7 +189,7 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
     const int t = type[i];
-    const bool has_rho = pair->rest_density(t) > 0.0;    // fluid and boundary types
+    const bool has_rho = pair->role(t) != phys::ROLE_NONE;    // fluid, boundary and SPH-LSM types
     if (PHASE == 0) {
       for (int d = 0; d < 3; d++) v_n[i][d] = v[i][d];
       rho_n[i] = rho[i];

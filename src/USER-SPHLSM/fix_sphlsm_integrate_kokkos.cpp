@@ -73,19 +73,19 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
     if (!(mask(i) & bit)) return;
     const auto &p = props(type(i));
-    const bool has_rho = p.fluid != 0;    // fluid and boundary types
+    const bool has_rho = p.role != phys::ROLE_NONE;    // fluid, boundary and SPH-LSM types
     if (PHASE == 0) {
       for (int d = 0; d < 3; d++) v_n(i, d) = v(i, d);
       dvector(irn, i) = dvector(ir, i);
       if (has_rho) dvector(ir, i) += 0.5 * dt * drho(i);
     } else if (has_rho)
       dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
-    if (p.boundary) {    // moved by fix move, or fixed
+    if (p.role == phys::ROLE_BOUNDARY) {    // moved by fix move, or fixed
       dvector(ir, i) = phys::sph_boundary_density(double(dvector(ir, i)), p.rho0);
       return;
     }
     const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
-    const double eps = (p.fluid && !p.boundary) ? eps_xsph : 0.0;
+    const double eps = p.role == phys::ROLE_FLUID ? eps_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
       if (PHASE == 0) phys::sph_predict(x(i, d), v(i, d), double(f(i, d)) * minv, xsph(i, d), eps, dt);
       else phys::sph_correct(x(i, d), v(i, d), v_n(i, d), double(f(i, d)) * minv, xsph(i, d), eps, dt);
@@ -125,7 +125,7 @@ void FixSPHLSMIntegrateKokkos<DeviceType>::compute_dt_fluid(double &dt_force, do
       Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
       KOKKOS_LAMBDA(const int i, double &tf) {
         const auto &p = props(type(i));
-        if (!(mask(i) & bit) || !p.fluid || p.boundary) return;
+        if (!(mask(i) & bit) || p.role != phys::ROLE_FLUID) return;
         const double m = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
         const double acc = sqrt(double(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1) + f(i, 2) * f(i, 2))) / m;
         const double t = phys::sph_dt_force(h, acc);
@@ -136,7 +136,7 @@ void FixSPHLSMIntegrateKokkos<DeviceType>::compute_dt_fluid(double &dt_force, do
       Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
       KOKKOS_LAMBDA(const int i, double &ta) {
         const auto &p = props(type(i));
-        if (!(mask(i) & bit) || !p.fluid || p.boundary) return;
+        if (!(mask(i) & bit) || p.role != phys::ROLE_FLUID) return;
         const double t = phys::sph_dt_acoustic(h, cs(i), vmax(i));
         ta = t < ta ? t : ta;
       },

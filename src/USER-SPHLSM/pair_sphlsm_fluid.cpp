@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), fluid(nullptr), boundary(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
+    gamma(nullptr), mass_scale(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
   comm_forward = 1;
@@ -53,8 +53,8 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(rho0);
     memory->destroy(c0);
     memory->destroy(gamma);
-    memory->destroy(fluid);
-    memory->destroy(boundary);
+    memory->destroy(mass_scale);
+    memory->destroy(roles);
   }
   memory->destroy(drho);
   memory->destroy(xsph);
@@ -130,21 +130,23 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    if (!fluid[itype]) continue;
-    const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i], rmass ? rmass[i] : mass[itype],
-                                           v[i][0], v[i][1], v[i][2]};
+    if (roles[itype] == phys::ROLE_NONE) continue;
+    const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i],
+                                           (rmass ? rmass[i] : mass[itype]) * mass_scale[itype], v[i][0], v[i][1],
+                                           v[i][2]};
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if (!fluid[jtype] || (boundary[itype] && boundary[jtype])) continue;
+      if (!phys::sph_interacts(roles[itype], roles[jtype])) continue;
       const double delx = x[i][0] - x[j][0];
       const double dely = x[i][1] - x[j][1];
       const double delz = x[i][2] - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq[itype][jtype]) continue;
-      const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j], rmass ? rmass[j] : mass[jtype],
-                                             v[j][0], v[j][1], v[j][2]};
+      const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j],
+                                             (rmass ? rmass[j] : mass[jtype]) * mass_scale[jtype], v[j][0], v[j][1],
+                                             v[j][2]};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(params, a, b, delx, dely, delz, rsq);
 
       f[i][0] += out.fx;
@@ -185,7 +187,7 @@ void PairSPHLSMFluid::eos_all(int nall)
   const int *type = atom->type;
   for (int i = 0; i < nall; i++) {
     const int t = type[i];
-    if (fluid[t]) {
+    if (roles[t] != phys::ROLE_NONE) {
       prho2[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]) / (rho[i] * rho[i]);
       soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
     } else
@@ -258,10 +260,11 @@ void PairSPHLSMFluid::allocate()
   memory->create(rho0, n, "pair:rho0");
   memory->create(c0, n, "pair:c0");
   memory->create(gamma, n, "pair:gamma");
-  memory->create(fluid, n, "pair:fluid");
-  memory->create(boundary, n, "pair:boundary");
+  memory->create(mass_scale, n, "pair:mass_scale");
+  memory->create(roles, n, "pair:roles");
   for (int i = 0; i < n; i++) {
-    fluid[i] = boundary[i] = 0;
+    roles[i] = phys::ROLE_NONE;
+    mass_scale[i] = 1.0;
     rho0[i] = c0[i] = 0.0;
     gamma[i] = 7.0;
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
@@ -269,8 +272,10 @@ void PairSPHLSMFluid::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I rho0 c0 [gamma g] [boundary]    fluid or boundary type
-   pair_coeff I J                                 I, J interact (also by mixing)
+   pair_coeff I I rho0 c0 [gamma g] [boundary | solid rho_s]
+     fluid, boundary or SPH-LSM type (an SPH-LSM particle of solid density
+     rho_s takes part in SPH with the mass of its volume of fluid)
+   pair_coeff I J    I, J interact (also by mixing)
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::coeff(int narg, char **arg)
@@ -282,10 +287,10 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   const bool props = narg > 2;
-  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0;
-  int boundary_one = 0;
+  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0;
+  int role_one = phys::ROLE_FLUID;
   if (props) {
-    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary]");
+    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary | solid rho_s]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
     if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
@@ -298,8 +303,15 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         if (gamma_one <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid gamma must be > 0, got {}", gamma_one);
         iarg += 2;
       } else if (strcmp(arg[iarg], "boundary") == 0) {
-        boundary_one = 1;
+        role_one = phys::ROLE_BOUNDARY;
         iarg += 1;
+      } else if (strcmp(arg[iarg], "solid") == 0) {
+        if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid solid", error);
+        const double rho_s = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (rho_s <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid solid density must be > 0, got {}", rho_s);
+        role_one = phys::ROLE_SOLID;
+        scale_one = rho0_one / rho_s;
+        iarg += 2;
       } else
         error->all(FLERR, iarg, "Unknown pair_coeff sphlsm/fluid keyword {}", arg[iarg]);
     }
@@ -313,8 +325,8 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         rho0[i] = rho0_one;
         c0[i] = c0_one;
         gamma[i] = gamma_one;
-        fluid[i] = 1;
-        boundary[i] = boundary_one;
+        roles[i] = role_one;
+        mass_scale[i] = scale_one;
       }
       setflag[i][j] = 1;
       count++;
@@ -342,7 +354,8 @@ void PairSPHLSMFluid::init_style()
 
 double PairSPHLSMFluid::init_one(int i, int j)
 {
-  if (setflag[i][j] == 0 && fluid[i] && fluid[j]) setflag[i][j] = 1;    // mixing: fluids interact
+  if (setflag[i][j] == 0 && roles[i] != phys::ROLE_NONE && roles[j] != phys::ROLE_NONE)
+    setflag[i][j] = 1;    // mixing: SPH types interact (as phys::sph_interacts says)
   return 2.0 * params.h;
 }
 
@@ -352,8 +365,8 @@ void PairSPHLSMFluid::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++) {
-    fwrite(&fluid[i], sizeof(int), 1, fp);
-    fwrite(&boundary[i], sizeof(int), 1, fp);
+    fwrite(&roles[i], sizeof(int), 1, fp);
+    fwrite(&mass_scale[i], sizeof(double), 1, fp);
     fwrite(&rho0[i], sizeof(double), 1, fp);
     fwrite(&c0[i], sizeof(double), 1, fp);
     fwrite(&gamma[i], sizeof(double), 1, fp);
@@ -370,14 +383,14 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {
     if (me == 0) {
-      utils::sfread(FLERR, &fluid[i], sizeof(int), 1, fp, nullptr, error);
-      utils::sfread(FLERR, &boundary[i], sizeof(int), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &roles[i], sizeof(int), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &mass_scale[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &rho0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
     }
-    MPI_Bcast(&fluid[i], 1, MPI_INT, 0, world);
-    MPI_Bcast(&boundary[i], 1, MPI_INT, 0, world);
+    MPI_Bcast(&roles[i], 1, MPI_INT, 0, world);
+    MPI_Bcast(&mass_scale[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&rho0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
@@ -405,10 +418,20 @@ void PairSPHLSMFluid::read_restart_settings(FILE *fp)
 
 /* ---------------------------------------------------------------------- */
 
+std::string PairSPHLSMFluid::type_coeffs(int i) const
+{
+  std::string extra;
+  if (roles[i] == phys::ROLE_BOUNDARY) extra = " boundary";
+  if (roles[i] == phys::ROLE_SOLID) extra = fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
+  return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
+}
+
+/* ---------------------------------------------------------------------- */
+
 void PairSPHLSMFluid::write_data(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    if (fluid[i]) fprintf(fp, "%d %.15g %.15g gamma %.15g%s\n", i, rho0[i], c0[i], gamma[i], boundary[i] ? " boundary" : "");
+    if (roles[i] != phys::ROLE_NONE) fprintf(fp, "%d %s\n", i, type_coeffs(i).c_str());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -417,8 +440,8 @@ void PairSPHLSMFluid::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
-      if (i == j && fluid[i])
-        fprintf(fp, "%d %d %.15g %.15g gamma %.15g%s\n", i, j, rho0[i], c0[i], gamma[i], boundary[i] ? " boundary" : "");
+      if (i == j && roles[i] != phys::ROLE_NONE)
+        fprintf(fp, "%d %d %s\n", i, j, type_coeffs(i).c_str());
       else if (i != j && setflag[i][j])
         fprintf(fp, "%d %d\n", i, j);
 }

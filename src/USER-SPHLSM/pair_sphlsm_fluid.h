@@ -15,6 +15,8 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 #include "pair.h"
 #include "sphlsm_physics.h"
 
+#include <string>
+
 namespace LAMMPS_NS {
 
 class PairSPHLSMFluid : public Pair {
@@ -44,8 +46,9 @@ class PairSPHLSMFluid : public Pair {
   double **xsph;         // XSPH velocity correction per atom, without epsilon
   double *viscmax;       // max over neighbours of |h v.r/(r^2 + eta^2)|, Eq. 24
   double *soundspeed;    // per atom, at the current density
-  int is_boundary(int itype) const { return boundary[itype]; }
-  int is_fluid(int itype) const { return fluid[itype] && !boundary[itype]; }
+  int role(int itype) const { return roles[itype]; }
+  int is_boundary(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_BOUNDARY; }
+  int is_fluid(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_FLUID; }
   double rest_density(int itype) const { return rho0[itype]; }
   double smoothing_length() const { return params.h; }
   void set_xsph(int flag) { params.xsph = flag; }
@@ -60,13 +63,15 @@ class PairSPHLSMFluid : public Pair {
  protected:
   SPHLSM_NS::phys::FluidParams<double> params;
   double *rho0, *c0, *gamma;     // per type
-  int *fluid, *boundary;         // per type: has fluid properties; is a boundary (DualSPHysics' DBC)
+  double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
+  int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int irho;                      // index of d_rho
   int nmax;
   double *prho2;                 // P / rho^2 per atom
   int comm_phase;                // 0: forward rho; reverse: drho, xsph, viscmax
 
   void allocate();
+  std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
   template <int KERNEL, int VISC, int DIFF, int XSPH> void compute_pairs();

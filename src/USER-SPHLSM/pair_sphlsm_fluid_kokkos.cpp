@@ -96,7 +96,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::init_one(i
     const int n = atom->ntypes + 1;
     d_props = Kokkos::View<TypeProps *, DeviceType>("sphlsm/fluid:props", n);
     auto h_props = Kokkos::create_mirror_view(d_props);
-    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], fluid[t], boundary[t]};
+    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], roles[t]};
     Kokkos::deep_copy(d_props, h_props);
   }
   return cut;
@@ -182,8 +182,9 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 {
   const TypeProps &p = d_props(type(i));
   const double rho = dvector(irho_kk, i);
-  d_prho2(i) = p.fluid ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
-  d_soundspeed(i) = p.fluid ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
+  const bool sph = p.role != phys::ROLE_NONE;
+  d_prho2(i) = sph ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
+  d_soundspeed(i) = sph ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -199,22 +200,22 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
   const int itype = type(i);
   const TypeProps &pi = d_props(itype);
   double fx = 0.0, fy = 0.0, fz = 0.0, drho_i = 0.0, vmax = 0.0, xs[3] = {0.0, 0.0, 0.0};
-  if (pi.fluid) {
+  if (pi.role != phys::ROLE_NONE) {
     const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_prho2(i), d_soundspeed(i),
-                                           rmass_flag ? double(rmass(i)) : double(mass(itype)), v(i, 0), v(i, 1),
-                                           v(i, 2)};
+                                           (rmass_flag ? double(rmass(i)) : double(mass(itype))) * pi.mass_scale,
+                                           v(i, 0), v(i, 1), v(i, 2)};
     const int jnum = d_numneigh(i);
     for (int jj = 0; jj < jnum; jj++) {
       const int j = d_neighbors(i, jj) & NEIGHMASK;
       const int jtype = type(j);
       const TypeProps &pj = d_props(jtype);
-      if (!pj.fluid || (pi.boundary && pj.boundary)) continue;
+      if (!phys::sph_interacts(pi.role, pj.role)) continue;
       const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq_kk) continue;
       const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_prho2(j), d_soundspeed(j),
-                                             rmass_flag ? double(rmass(j)) : double(mass(jtype)), v(j, 0),
-                                             v(j, 1), v(j, 2)};
+                                             (rmass_flag ? double(rmass(j)) : double(mass(jtype))) * pj.mass_scale,
+                                             v(j, 0), v(j, 1), v(j, 2)};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(params, a, b, delx, dely, delz, rsq);
       fx += out.fx;
       fy += out.fy;

@@ -40,8 +40,8 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typedef EV_FLOAT value_type;
 
   struct TypeProps {
-    double rho0, c0, gamma;
-    int fluid, boundary;
+    double rho0, c0, gamma, mass_scale;
+    int role;    // SPHLSM_NS::phys::SPHRole
   };
 
   PairSPHLSMFluidKokkos(class LAMMPS *);

@@ -331,6 +331,22 @@ namespace phys {
     return gamma == T(7) ? c0 * q * q * q : c0 * pow(q, T(0.5) * (gamma - T(1)));
   }
 
+  /// What an atom type is to the SPH pair: nothing (an LSM particle, say), fluid,
+  /// a dynamic boundary particle, or an SPH-LSM particle (a solid particle in
+  /// reach of the fluid, seed III-D).
+  enum SPHRole { ROLE_NONE = 0, ROLE_FLUID = 1, ROLE_BOUNDARY = 2, ROLE_SOLID = 3 };
+
+  /// Which pairs interact through SPH: any two SPH particles except two
+  /// boundary particles (DualSPHysics' DBC) and two SPH-LSM particles (seed
+  /// III-D: "SPH interactions only occur between SPH and SPH-LSM particles
+  /// and not between SPH-LSM particles"; between them the lattice acts).
+  SPHLSM_INLINE bool sph_interacts(int role_a, int role_b)
+  {
+    if (role_a == ROLE_NONE || role_b == ROLE_NONE) return false;
+    if (role_a == role_b && role_a != ROLE_FLUID) return false;
+    return true;
+  }
+
   enum SPHViscosity { VISC_NONE = 0, VISC_LAMINAR = 1, VISC_ARTIFICIAL = 2 };
   enum SPHDiffusion { DIFF_NONE = 0, DIFF_MOLTENI = 1 };
 

@@ -11,6 +11,7 @@
 
 #include "bond_sphlsm_spring.h"
 #include "fix_sphlsm_integrate.h"
+#include "fix_sphlsm_interface.h"
 #include "fix_sphlsm_probe.h"
 #include "fix_sphlsm_solid.h"
 #include "pair_sphlsm_fluid.h"
@@ -19,6 +20,7 @@
 #include "bond_sphlsm_spring_kokkos.h"
 #include "fix_sphlsm_solid_kokkos.h"
 #include "fix_sphlsm_integrate_kokkos.h"
+#include "fix_sphlsm_interface_kokkos.h"
 #include "fix_sphlsm_probe_kokkos.h"
 #include "pair_sphlsm_fluid_kokkos.h"
 #endif
@@ -92,6 +94,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
         nullptr, (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMIntegrate, false>);
   r.add("fix", "sphlsm/probe", "SPH-LSM pressure and free-surface probes", nullptr,
         (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMProbe, false>);
+  r.add("fix", "sphlsm/interface", "SPH-LSM identity reassignment at the fluid-solid interface", nullptr,
+        (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMInterface, false>);
 
 #ifdef LMP_KOKKOS
   // LAMMPS keeps the name pointers: they must be string literals
@@ -117,6 +121,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   r.add("fix", "sphlsm/probe/kk", "SPH-LSM probes (Kokkos)", nullptr, probe_dev);
   r.add("fix", "sphlsm/probe/kk/device", "SPH-LSM probes (Kokkos, device)", nullptr, probe_dev);
   r.add("fix", "sphlsm/probe/kk/host", "SPH-LSM probes (Kokkos, host)", nullptr, probe_host);
+  auto *iface_dev = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMInterfaceKokkos<LMPDeviceType>, true>;
+  auto *iface_host = (lammpsplugin_factory2 *) &fix_creator<FixSPHLSMInterfaceKokkos<LMPHostType>, true>;
+  r.add("fix", "sphlsm/interface/kk", "SPH-LSM interface reassignment (Kokkos)", nullptr, iface_dev);
+  r.add("fix", "sphlsm/interface/kk/device", "SPH-LSM interface reassignment (Kokkos, device)", nullptr, iface_dev);
+  r.add("fix", "sphlsm/interface/kk/host", "SPH-LSM interface reassignment (Kokkos, host)", nullptr, iface_host);
   r.add("fix", "sphlsm/solid/kk", "SPH-LSM elastic body (Kokkos)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/device", "SPH-LSM elastic body (Kokkos, device)", nullptr, fix_dev);
   r.add("fix", "sphlsm/solid/kk/host", "SPH-LSM elastic body (Kokkos, host)", nullptr, fix_host);

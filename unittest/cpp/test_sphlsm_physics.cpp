@@ -208,6 +208,17 @@ int main()
       close("kernel zero outside support", sph_kernel(kernel, dim, 2.0 * h, h).w, 0.0, 0.0);
     }
 
+  // the interaction matrix of the roles (seed III-D, DualSPHysics' DBC)
+  {
+    const int want[4][4] = {{0, 0, 0, 0}, {0, 1, 1, 1}, {0, 1, 0, 1}, {0, 1, 1, 0}};    // none fluid boundary solid
+    for (int a = 0; a < 4; a++)
+      for (int b = 0; b < 4; b++) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "sph_interacts %d %d", a, b);
+        close(name, sph_interacts(a, b) ? 1.0 : 0.0, want[a][b], 0.0);
+      }
+  }
+
   // Tait EOS: the gamma = 7 fast path is the general formula
   close("tait p at rho0", tait_pressure(1000.0, 1000.0, 20.0, 7.0), 0.0, 0.0);
   close("tait p gamma 7", tait_pressure(1010.0, 1000.0, 20.0, 7.0), 400.0 * 1000.0 / 7.0 * (std::pow(1.01, 7) - 1), 1e-13);

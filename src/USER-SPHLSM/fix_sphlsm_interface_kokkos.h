@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sphlsm/interface/kk,FixSPHLSMInterfaceKokkos<LMPDeviceType>);
+FixStyle(sphlsm/interface/kk/device,FixSPHLSMInterfaceKokkos<LMPDeviceType>);
+FixStyle(sphlsm/interface/kk/host,FixSPHLSMInterfaceKokkos<LMPHostType>);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPHLSM_INTERFACE_KOKKOS_H
+#define LMP_FIX_SPHLSM_INTERFACE_KOKKOS_H
+
+#include "fix_sphlsm_interface.h"
+#include "kokkos_base.h"
+#include "kokkos_type.h"
+
+namespace LAMMPS_NS {
+
+template <class DeviceType> class PairSPHLSMFluidKokkos;
+
+/* ----------------------------------------------------------------------
+   The reassignment on the device, from the Kokkos pair's full neighbour
+   list: every owned solid atom looks at its own neighbours (no reverse
+   comm), the new types of ghosts follow by a device forward comm.
+------------------------------------------------------------------------- */
+
+template <class DeviceType> class FixSPHLSMInterfaceKokkos : public FixSPHLSMInterface, public KokkosBase {
+ public:
+  typedef ArrayTypes<DeviceType> AT;
+  FixSPHLSMInterfaceKokkos(class LAMMPS *, int, char **);
+  void init() override;
+  int pack_forward_comm_kokkos(int, DAT::tdual_int_1d, DAT::tdual_double_1d &, int, int *) override;
+  void unpack_forward_comm_kokkos(int, int, DAT::tdual_double_1d &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+
+ protected:
+  PairSPHLSMFluidKokkos<DeviceType> *kpair;
+  Kokkos::View<int *, DeviceType> d_to_sphlsm, d_to_lsm, d_near;
+  void reassign() override;
+  void count() override;
+  void sync_host_for_check() override;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
