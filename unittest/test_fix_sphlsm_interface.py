@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import harness
+from harness.coupled import closed_box
 
 H = 0.012            # smoothing length: support 2h = 0.024
 RHO0, C0, GAMMA = 1000.0, 20.0, 7.0
@@ -132,36 +133,7 @@ def test_force_is_sph_plus_lsm(mode):
 
 
 # ---------------------------------------------------------------------------
-# a closed periodic box: a soft 4x4x4 block in water, moving
-
-def closed_box(steps=40):
-    L = 0.01
-    cmds = ["units si", "dimension 3", "boundary p p p", "atom_style bond", "atom_modify map array",
-            f"lattice sc {L}", "region box block 0 10 0 10 0 10",
-            "create_box 3 box bond/types 2 extra/bond/per/atom 18 extra/special/per/atom 18",
-            "region body block 2.99 6.01 2.99 6.01 2.99 6.01", "create_atoms 1 region body",
-            "region water block 2.99 6.01 2.99 6.01 2.99 6.01 side out", "create_atoms 3 region water",
-            "mass * 1.0", "reset_atoms id sort yes", "group solid type 1", "group fluid type 3",
-            "fix p all property/atom rmass d_rho ghost yes",
-            "special_bonds lj/coul 0 1 1", "bond_style sphlsm/spring",
-            f"bond_coeff 1 {L}", f"bond_coeff 2 {math.sqrt(2) * L!r}",
-            "comm_modify vel yes", f"pair_style sphlsm/fluid {H} viscosity laminar {NU} delta 0.1", "pair_coeff * *",
-            f"pair_coeff 2 2 {RHO0} {C0} solid {RHO_S}", f"pair_coeff 3 3 {RHO0} {C0}",
-            f"create_bonds many solid solid 1 {0.99 * L} {1.01 * L}",
-            f"create_bonds many solid solid 2 {1.40 * L} {1.42 * L}",
-            "special_bonds lj/coul 1 1 1", f"neighbor {0.1 * H} bin",
-            f"set group all d_rho {RHO0}", f"set group fluid mass {RHO0 * L ** 3}",
-            "velocity solid set 0.3 -0.2 0.1 units box",
-            f"fix solid solid sphlsm/solid material * E 1.0e6 nu 0.3 rho {RHO_S} mass lumped",
-            "fix iface all sphlsm/interface 1 2",
-            "fix sph all sphlsm/integrate cfl 0.2",
-            "variable px equal mass(all)*vcm(all,x)", "variable py equal mass(all)*vcm(all,y)",
-            "variable pz equal mass(all)*vcm(all,z)", "variable m equal mass(all)",
-            "variable nb equal bonds", "variable nlsm equal f_iface[3]", "variable nsl equal f_iface[4]",
-            "thermo_style custom step v_px f_iface[3] f_iface[4]",
-            f"run {steps}"]
-    return cmds
-
+# a closed periodic box: a soft 4x4x4 block in water, moving (harness.coupled)
 
 @pytest.fixture(scope="module")
 def closed_plain():

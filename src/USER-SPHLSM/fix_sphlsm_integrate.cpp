@@ -14,6 +14,7 @@
 #include "fix_sphlsm_integrate.h"
 
 #include "atom.h"
+#include "bond.h"
 #include "comm.h"
 #include "error.h"
 #include "force.h"
@@ -39,7 +40,7 @@ static constexpr double BIG = 1.0e300;
 
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
-    phase(0), irho(-1), irho_n(-1), iv_n(-1), pair(nullptr)
+    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -79,6 +80,10 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       if (strcmp(arg[iarg], "dtmin") == 0) dtmin = value;
       else dtmax = value;
       iarg += 2;
+    } else if (strcmp(arg[iarg], "subcycle") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate subcycle", error);
+      subcycle = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
     } else
       error->all(FLERR, iarg, "Unknown fix sphlsm/integrate keyword {}", arg[iarg]);
   }
@@ -100,7 +105,8 @@ FixSPHLSMIntegrate::~FixSPHLSMIntegrate()
 void FixSPHLSMIntegrate::post_constructor()
 {
   id_state = std::string("SPHLSM_STATE_") + id;
-  modify->add_fix(fmt::format("{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 ghost no", id_state));
+  modify->add_fix(
+      fmt::format("{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 d2_sphlsm_dx 3 ghost no", id_state));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -123,8 +129,15 @@ void FixSPHLSMIntegrate::init()
   irho = atom->find_custom("rho", flag, cols);
   irho_n = atom->find_custom("sphlsm_rho_n", flag, cols);
   iv_n = atom->find_custom("sphlsm_v_n", flag, cols);
+  idx = atom->find_custom("sphlsm_dx", flag, cols);
   if (irho < 0) error->all(FLERR, "Fix sphlsm/integrate requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
-  if (irho_n < 0 || iv_n < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  if (irho_n < 0 || iv_n < 0 || idx < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  solidbit = 0;
+  for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid")) solidbit |= ifix->groupbit;
+  if (subcycle && !solidbit)
+    error->all(FLERR, "Fix sphlsm/integrate subcycle yes needs a fix sphlsm/solid (its group is what sub-cycles)");
+  if (subcycle && !force->bond)
+    error->all(FLERR, "Fix sphlsm/integrate subcycle yes needs a bond style (the lattice forces are the fast ones)");
 }
 
 /* ----------------------------------------------------------------------
@@ -137,6 +150,21 @@ void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
+  update_nsub();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::predictor()
+{
+  advance<0>();
+  if (subcycle) subcycle_solid<0>();
+}
+
+void FixSPHLSMIntegrate::corrector()
+{
+  advance<1>();
+  if (subcycle) subcycle_solid<1>();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -200,6 +228,7 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
       rho[i] = phys::sph_boundary_density(rho[i], pair->rest_density(t));
       continue;
     }
+    if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()
     const double minv = 1.0 / (rmass ? rmass[i] : mass[t]);
     const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
@@ -211,6 +240,147 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
 
 template void FixSPHLSMIntegrate::advance<0>();
 template void FixSPHLSMIntegrate::advance<1>();
+
+/* ----------------------------------------------------------------------
+   Solid sub-cycling (multiple time stepping, as run_style respa does with
+   bonds on the inner level, and SPHinXsys' dual-criteria FSI stepping).
+   The solid's force splits into a fast part, the lattice (the bond style),
+   and a slow part, everything else at the last force computation (fluid,
+   gravity, other fixes), held over the interval.  The predictor takes the
+   solid from step n to n+1/2 with the slow force at x^n, the corrector from
+   step n again to n+1 with the slow force at x^{n+1/2}, both by velocity-
+   Verlet sub-steps within the elastic limit (Eq. 25).  So the solid's
+   momentum changes by dt F_slow^{n+1/2}, exactly what the fluid's symplectic
+   corrector takes from the fluid: the exchange balances.  The fluid sees
+   the solid at n+1/2 and at n+1.
+------------------------------------------------------------------------- */
+
+template <int PHASE> void FixSPHLSMIntegrate::subcycle_solid()
+{
+  const int m = PHASE == 0 ? (nsub + 1) / 2 : nsub;
+  const double ds = (PHASE == 0 ? 0.5 * dt_full : dt_full) / m;
+  sub_save();
+  fast_forces();    // at x^n (predictor) or x^{n+1/2} (corrector)
+  sub_split();
+  if (PHASE == 1) {
+    sub_restart();
+    comm->forward_comm();
+    fast_forces();
+  }
+  for (int k = 0; k < m; k++) {
+    sub_kick(0.5 * ds);
+    sub_drift(ds, PHASE == 0 && k == 0 ? -1 : PHASE == 0);
+    comm->forward_comm();
+    fast_forces();
+    sub_kick(0.5 * ds);
+  }
+  sub_restore();
+}
+
+template void FixSPHLSMIntegrate::subcycle_solid<0>();
+template void FixSPHLSMIntegrate::subcycle_solid<1>();
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::fast_forces()
+{
+  zero_forces();
+  force->bond->compute(0, 0);
+  if (force->newton_bond) comm->reverse_comm();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::update_nsub()
+{
+  if (subcycle && !(dts[DT_SOLID] > 0.0)) dts[DT_SOLID] = solid_limit();    // setup after a restart
+  nsub = subcycle ? phys::lsm_substeps(dt_full, dts[DT_SOLID]) : 1;
+  dts[NSUB] = nsub;
+}
+
+/* ----------------------------------------------------------------------
+   the elastic limit (Eq. 25) of all sphlsm/solid fixes
+------------------------------------------------------------------------- */
+
+double FixSPHLSMIntegrate::solid_limit()
+{
+  double dt = BIG;
+  for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid")) dt = MIN(dt, ifix->compute_scalar());
+  return dt;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::sub_save()
+{
+  const int nlocal = atom->nlocal;
+  fsave.resize(3 * nlocal);
+  fslow.resize(3 * nlocal);
+  double **f = atom->f;
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) fsave[3 * i + d] = f[i][d];
+}
+
+void FixSPHLSMIntegrate::sub_split()
+{
+  double **f = atom->f;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int d = 0; d < 3; d++) fslow[3 * i + d] = fsave[3 * i + d] - f[i][d];
+}
+
+void FixSPHLSMIntegrate::sub_restart()
+{
+  double **x = atom->x, **v = atom->v;
+  double **v_n = atom->darray[iv_n], **dx = atom->darray[idx];
+  const int *amask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(amask[i] & groupbit) || !(amask[i] & solidbit)) continue;
+    for (int d = 0; d < 3; d++) {
+      x[i][d] -= dx[i][d];
+      v[i][d] = v_n[i][d];
+    }
+  }
+}
+
+void FixSPHLSMIntegrate::sub_kick(double c)
+{
+  double **v = atom->v, **f = atom->f;
+  const double *rmass = atom->rmass, *mass = atom->mass;
+  const int *type = atom->type, *amask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(amask[i] & groupbit) || !(amask[i] & solidbit) || pair->is_boundary(type[i])) continue;
+    const double minv = 1.0 / (rmass ? rmass[i] : mass[type[i]]);
+    for (int d = 0; d < 3; d++) phys::lsm_kick(v[i][d], fslow[3 * i + d], f[i][d], minv, c);
+  }
+}
+
+/* track: 1 add the drift to dx, -1 start dx with it, 0 leave dx */
+void FixSPHLSMIntegrate::sub_drift(double ds, int track)
+{
+  double **x = atom->x, **v = atom->v, **dx = atom->darray[idx];
+  const int *type = atom->type, *amask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(amask[i] & groupbit) || !(amask[i] & solidbit) || pair->is_boundary(type[i])) continue;
+    for (int d = 0; d < 3; d++) {
+      x[i][d] += ds * v[i][d];
+      if (track) dx[i][d] = (track > 0 ? dx[i][d] : 0.0) + ds * v[i][d];
+    }
+  }
+}
+
+void FixSPHLSMIntegrate::sub_restore()
+{
+  double **f = atom->f;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int d = 0; d < 3; d++) f[i][d] = fsave[3 * i + d];
+}
+
+void FixSPHLSMIntegrate::zero_forces()
+{
+  const int n = atom->nlocal + (force->newton_bond ? atom->nghost : 0);
+  double **f = atom->f;
+  for (int i = 0; i < n; i++) f[i][0] = f[i][1] = f[i][2] = 0.0;
+}
 
 /* ----------------------------------------------------------------------
    dt = min(C min(dt_f, dt_cv, dt_nu), dt_LSM), seed section III-D and Eqs. 23-25
@@ -261,11 +431,11 @@ void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
   dts[DT_ACOUSTIC] = dt_acoustic;
   const double nu = pair->kinematic_viscosity();
   dts[DT_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu / cfl : BIG;    // C times this is 0.125 h^2/nu
-  dts[DT_SOLID] = BIG;
-  for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid"))
-    dts[DT_SOLID] = MIN(dts[DT_SOLID], ifix->compute_scalar());
+  dts[DT_SOLID] = solid_limit();
 
-  double dt = MIN(cfl * MIN(MIN(dts[DT_FORCE], dts[DT_ACOUSTIC]), dts[DT_VISCOUS]), dts[DT_SOLID]);
+  // sub-cycled, the solid's limit sets the sub-steps, not the step
+  double dt = cfl * MIN(MIN(dts[DT_FORCE], dts[DT_ACOUSTIC]), dts[DT_VISCOUS]);
+  if (!subcycle) dt = MIN(dt, dts[DT_SOLID]);
   if (dt < dtmin)
     error->all(FLERR, "Fix sphlsm/integrate: the time step collapsed to {:.6g} (dtmin {:.6g}); limits: force {:.6g}, "
                "acoustic {:.6g}, solid {:.6g}.  Check the speed of sound, h and the initial state", dt, dtmin,
@@ -273,6 +443,7 @@ void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
   if (dt >= BIG) dt = dt_full > 0.0 ? dt_full : update->dt * 2.0;
   dt_full = MIN(dt, dtmax);
   dts[DT_STEP] = dt_full;
+  update_nsub();
 }
 
 /* ----------------------------------------------------------------------
@@ -307,7 +478,8 @@ double FixSPHLSMIntegrate::compute_scalar()
 
 /* ----------------------------------------------------------------------
    1 dt (full symplectic step), 2 force limit, 3 acoustic/viscous limit,
-   4 laminar diffusion limit / C, 5 elastic limit (all before the factor C)
+   4 laminar diffusion limit / C, 5 elastic limit (all before the factor C),
+   6 solid sub-steps per step (1 without subcycle)
 ------------------------------------------------------------------------- */
 
 double FixSPHLSMIntegrate::compute_vector(int n)

@@ -15,6 +15,7 @@ FixStyle(sphlsm/integrate,FixSPHLSMIntegrate);
 #include "fix.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -34,7 +35,7 @@ class FixSPHLSMIntegrate : public Fix {
   void restart(char *) override;
   void reset_dt() override;
 
-  enum { DT_STEP, DT_FORCE, DT_ACOUSTIC, DT_VISCOUS, DT_SOLID, NDT };
+  enum { DT_STEP, DT_FORCE, DT_ACOUSTIC, DT_VISCOUS, DT_SOLID, NSUB, NDT };
 
  protected:
   double epsilon_xsph;       // XSPH coefficient
@@ -44,13 +45,30 @@ class FixSPHLSMIntegrate : public Fix {
   double dtmin, dtmax;
   int phase;                 // 0: the next force computation is the predictor's, 1: the corrector's
   double dts[NDT];           // last time-step criteria
-  std::string id_state;      // fix property/atom with rho^n and v^n
-  int irho, irho_n, iv_n;
+  std::string id_state;      // fix property/atom with rho^n, v^n and the solid's predictor displacement
+  int irho, irho_n, iv_n, idx;
   class PairSPHLSMFluid *pair;
+  int subcycle;              // 1: the solid takes elastic sub-steps within the fluid step
+  int solidbit;              // atoms of the sphlsm/solid fixes' groups
+  int nsub;                  // sub-steps per symplectic step
 
-  virtual void predictor() { advance<0>(); }
-  virtual void corrector() { advance<1>(); }
+  virtual void predictor();
+  virtual void corrector();
   template <int PHASE> void advance();
+
+  // solid sub-cycling: the algorithm once (subcycle_solid), its per-atom loops virtual
+  template <int PHASE> void subcycle_solid();
+  void fast_forces();
+  void update_nsub();
+  double solid_limit();
+  virtual void sub_save();               // fsave = f (owned atoms)
+  virtual void sub_split();              // fslow = fsave - f (sub-cycled atoms)
+  virtual void sub_restart();            // x = x - dx, v = v^n (corrector: back to step n)
+  virtual void sub_kick(double c);       // v += c (fslow + f)/m
+  virtual void sub_drift(double ds, int track);    // x += ds v (and dx += ds v if track)
+  virtual void sub_restore();            // f = fsave
+  virtual void zero_forces();            // f = 0 on owned (and ghost, with newton_bond) atoms
+  std::vector<double> fsave, fslow;
   virtual void compute_dt();
   virtual void compute_dt_fluid(double &dt_force, double &dt_acoustic);
   void combine_dt(double dt_force, double dt_acoustic);

@@ -68,6 +68,7 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto xsph = kpair->d_xsph;
   auto props = kpair->d_props;
   const int ir = irho, irn = irho_n, rmass_flag = atom->rmass_flag, bit = groupbit;
+  const int subbit = subcycle ? solidbit : 0;
   const double dt = dt_full, eps_xsph = epsilon_xsph;
 
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
@@ -84,6 +85,7 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
       dvector(ir, i) = phys::sph_boundary_density(double(dvector(ir, i)), p.rho0);
       return;
     }
+    if (mask(i) & subbit) return;    // x, v: subcycle_solid()
     const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
     const double eps = p.role == phys::ROLE_FLUID ? eps_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
@@ -97,11 +99,125 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::predictor()
 {
   advance_kk<0>();
+  if (subcycle) subcycle_solid<0>();
 }
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::corrector()
 {
   advance_kk<1>();
+  if (subcycle) subcycle_solid<1>();
+}
+
+/* ----------------------------------------------------------------------
+   the per-atom loops of the solid sub-cycling (the algorithm: the plain
+   fix's subcycle_solid) on the device
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_save()
+{
+  atomKK->sync(execution_space, F_MASK);
+  const int nlocal = atom->nlocal;
+  if ((int) d_fsave.extent(0) < nlocal) {
+    d_fsave = Kokkos::View<double *[3], DeviceType>("sphlsm/integrate:fsave", nlocal);
+    d_fslow = Kokkos::View<double *[3], DeviceType>("sphlsm/integrate:fslow", nlocal);
+  }
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto fs = d_fsave;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
+    for (int d = 0; d < 3; d++) fs(i, d) = f(i, d);
+  });
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_split()
+{
+  atomKK->sync(execution_space, F_MASK);
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto fs = d_fsave;
+  auto fl = d_fslow;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    for (int d = 0; d < 3; d++) fl(i, d) = fs(i, d) - f(i, d);
+  });
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_restore()
+{
+  atomKK->sync(execution_space, F_MASK);
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto fs = d_fsave;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    for (int d = 0; d < 3; d++) f(i, d) = fs(i, d);
+  });
+  atomKK->modified(execution_space, F_MASK);
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::zero_forces()
+{
+  atomKK->sync(execution_space, F_MASK);
+  auto f = atomKK->k_f.view<DeviceType>();
+  const int n = atom->nlocal + (force->newton_bond ? atom->nghost : 0);
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int i) {
+    for (int d = 0; d < 3; d++) f(i, d) = 0.0;
+  });
+  atomKK->modified(execution_space, F_MASK);
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_restart()
+{
+  atomKK->sync(execution_space, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
+  auto x = atomKK->k_x.view<DeviceType>();
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
+  auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
+  const int bit = groupbit, sbit = solidbit;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    if (!(mask(i) & bit) || !(mask(i) & sbit)) return;
+    for (int d = 0; d < 3; d++) {
+      x(i, d) -= dx(i, d);
+      v(i, d) = v_n(i, d);
+    }
+  });
+  atomKK->modified(execution_space, X_MASK | V_MASK);
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(double c)
+{
+  atomKK->sync(execution_space, V_MASK | F_MASK | TYPE_MASK | MASK_MASK | RMASS_MASK);
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto rmass = atomKK->k_rmass.view<DeviceType>();
+  auto mass = atomKK->k_mass.view<DeviceType>();
+  auto props = kpair->d_props;
+  auto fl = d_fslow;
+  const int bit = groupbit, sbit = solidbit, rmass_flag = atom->rmass_flag;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    if (!(mask(i) & bit) || !(mask(i) & sbit) || props(type(i)).role == phys::ROLE_BOUNDARY) return;
+    const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
+    for (int d = 0; d < 3; d++) phys::lsm_kick(v(i, d), fl(i, d), double(f(i, d)), minv, c);
+  });
+  atomKK->modified(execution_space, V_MASK);
+}
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_drift(double ds, int track)
+{
+  atomKK->sync(execution_space, X_MASK | V_MASK | TYPE_MASK | MASK_MASK | DARRAY_MASK);
+  auto x = atomKK->k_x.view<DeviceType>();
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
+  auto props = kpair->d_props;
+  const int bit = groupbit, sbit = solidbit;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+    if (!(mask(i) & bit) || !(mask(i) & sbit) || props(type(i)).role == phys::ROLE_BOUNDARY) return;
+    for (int d = 0; d < 3; d++) {
+      x(i, d) += ds * v(i, d);
+      if (track) dx(i, d) = (track > 0 ? double(dx(i, d)) : 0.0) + ds * v(i, d);
+    }
+  });
+  atomKK->modified(execution_space, X_MASK | (track ? DARRAY_MASK : 0));
 }
 
 /* ---------------------------------------------------------------------- */

@@ -38,6 +38,14 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void corrector() override;
   void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
   template <int PHASE> void advance_kk();
+  void sub_save() override;
+  void sub_split() override;
+  void sub_restart() override;
+  void sub_kick(double) override;
+  void sub_drift(double, int) override;
+  void sub_restore() override;
+  void zero_forces() override;
+  Kokkos::View<double *[3], DeviceType> d_fsave, d_fslow;
 };
 
 }    // namespace LAMMPS_NS

@@ -469,6 +469,22 @@ namespace phys {
     x += T(0.5) * dt * (v + eps * xsph);
   }
 
+  /// Solid sub-cycling (multiple time stepping), one component of one particle:
+  /// the kick v += c (f_slow + f_fast)/m of a velocity-Verlet sub-step, with
+  /// the fluid's (slow) force held over the fluid step; the drift is x += ds v.
+  template <class T, class R> SPHLSM_INLINE void lsm_kick(R &&v, T f_slow, T f_fast, T minv, T c)
+  {
+    v += c * (f_slow + f_fast) * minv;
+  }
+
+  /// Sub-steps for an interval dt with a stable sub-step dt_stable (at least 1).
+  template <class T> SPHLSM_INLINE int lsm_substeps(T dt, T dt_stable)
+  {
+    if (!(dt_stable > T(0)) || dt <= dt_stable) return 1;
+    const T n = ceil(dt / dt_stable * T(1.0 - 1.0e-12));
+    return n > T(1.0e6) ? 1000000 : int(n);
+  }
+
   /// Density of DualSPHysics' dynamic boundary particles: never below rho0 (no suction).
   template <class T> SPHLSM_INLINE T sph_boundary_density(T rho, T rho0)
   {
