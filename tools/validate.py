@@ -42,6 +42,10 @@ CASES = {
                    "examples/dambreak3d/dambreak3d.py",
                    ["--dp", "0.04", "--tend", "0.5"],
                    ["--dp", "0.04", "--tend", "2.0", "--mode", "kk", "--plots"]),
+    "boxdrop2d": ("elastic box dropped into water (seed Fig. 2), 2-D: float height vs buoyancy, stability",
+                  "examples/boxdrop/boxdrop.py",
+                  ["--rhos", "500", "--tend", "2.0", "--average", "0.9"],
+                  ["--rhos", "500", "1500", "--tend", "4.0", "--mode", "kk", "--plots"]),
 }
 
 
