@@ -20,6 +20,8 @@ BENCHES = {
                        "bench/lsm_throughput.py"),
     "fluid": ("WCSPH pairs/s and particle-steps/s vs pair_style sph/taitwater; cost of each term; scaling",
               "bench/fluid.py"),
+    "coupling": ("cost of the SPH-LSM coupling (reassignment, SPH-LSM terms) as a fraction of a box-drop step",
+                 "bench/coupling.py"),
 }
 
 

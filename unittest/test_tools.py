@@ -59,3 +59,17 @@ def test_fluid_bench_quick(tmp_path):
     for m in b["metrics"]:
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == pytest.approx(m["ours"] / m["peer"])
     assert 0.5 < b["scaling"]["slope"] < 1.5
+
+
+def test_coupling_bench_quick(tmp_path):
+    proc = run(ROOT / "bench/coupling.py", "--quick", "--out", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    b = json.loads((tmp_path / "bench.json").read_text())
+    names = {m["name"] for m in b["metrics"]}
+    assert {"steps_per_s_plain", "steps_per_s_kk_2threads", "reassignment_fraction_plain",
+            "sphlsm_terms_fraction_kk_2threads"} <= names
+    for label, d in b["detail"].items():
+        assert d["n_sphlsm"] > 0, f"{label}: the box never touched the water, nothing was measured"
+        assert all(t > 0 for t in d["s_per_step"].values())
+        # differences of noisy timings: finite and a fraction, not a sign
+        assert -0.5 < d["reassignment_fraction"] < 1 and -0.5 < d["sphlsm_terms_fraction"] < 1
