@@ -130,3 +130,32 @@ def test_bad_input(change, message):
     cmds = [c for c in cmds if not (new.endswith("d_rh ghost yes") and c.startswith("set atom") and "d_rho" in c)]
     res = harness.run("plain", cmds)
     assert res.error is not None and message in res.error, res.error
+
+
+def test_boundary_with_solid_mass(mode):
+    """'boundary solid rho_s' (a clamped part of an elastic body): the pair
+    force is the fluid formula with the SPH mass m rho0/rho_s for the second
+    particle; under fix sphlsm/integrate its density evolves and it does not
+    move.  The coefficients survive write_data (the coefficient line)."""
+    rho_s, dt = 2700.0, 1e-6
+    cmds, h = two_particles("none")
+    cmds = [c.replace("create_box 1 box", "create_box 2 box").replace("mass 1 0.001", "mass * 0.001")
+            for c in cmds[:-1]]
+    cmds = [c for c in cmds if not c.startswith("pair_coeff")]
+    cmds += ["set atom 2 type 2", "set atom 2 d_rho 1005.0", "mass 2 0.0027", f"pair_coeff 1 1 {RHO0} {C0}",
+             f"pair_coeff 2 2 {RHO0} {C0} boundary solid {rho_s}", "run 0",
+             "variable fx equal fx[1]", "variable fy equal fy[1]", "variable fz equal fz[1]",
+             "variable f0x equal $(v_fx)", "variable f0y equal $(v_fy)", "variable f0z equal $(v_fz)",
+             f"fix sph all sphlsm/integrate dt {dt} xsph 0", "run 2",
+             "variable x2 equal x[2]", "variable rho2 equal d_rho[2]"]
+    res = harness.run(mode, cmds, variables=["f0x", "f0y", "f0z", "x2", "rho2"]).check()
+    xa, xb = np.zeros(3), np.array([0.006, 0.004, -0.003])
+    ra, rb = 1010.0, 1005.0
+    d = xa - xb
+    r = np.linalg.norm(d)
+    grad = wendland(r, h)[1] * d / r
+    ma, mb = 0.001, 0.0027 * RHO0 / rho_s
+    f = -ma * mb * (tait(ra) / ra ** 2 + tait(rb) / rb ** 2) * grad
+    assert [res.variables[k] for k in ("f0x", "f0y", "f0z")] == pytest.approx(f, rel=1e-10)
+    assert res.variables["x2"] == 0.006                         # a boundary particle: not moved
+    assert res.variables["rho2"] != rb and abs(res.variables["rho2"] / rb - 1) < 1e-3   # continuity, one step

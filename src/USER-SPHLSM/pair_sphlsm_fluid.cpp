@@ -272,7 +272,7 @@ void PairSPHLSMFluid::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I rho0 c0 [gamma g] [boundary | solid rho_s]
+   pair_coeff I I rho0 c0 [gamma g] [boundary] [solid rho_s]
      fluid, boundary or SPH-LSM type (an SPH-LSM particle of solid density
      rho_s takes part in SPH with the mass of its volume of fluid)
    pair_coeff I J    I, J interact (also by mixing)
@@ -289,8 +289,9 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
   const bool props = narg > 2;
   double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0;
   int role_one = phys::ROLE_FLUID;
+  bool boundary = false, solid = false;
   if (props) {
-    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary | solid rho_s]");
+    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
     if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
@@ -303,18 +304,20 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         if (gamma_one <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid gamma must be > 0, got {}", gamma_one);
         iarg += 2;
       } else if (strcmp(arg[iarg], "boundary") == 0) {
-        role_one = phys::ROLE_BOUNDARY;
+        boundary = true;
         iarg += 1;
       } else if (strcmp(arg[iarg], "solid") == 0) {
         if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid solid", error);
         const double rho_s = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
         if (rho_s <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid solid density must be > 0, got {}", rho_s);
-        role_one = phys::ROLE_SOLID;
+        solid = true;
         scale_one = rho0_one / rho_s;
         iarg += 2;
       } else
         error->all(FLERR, iarg, "Unknown pair_coeff sphlsm/fluid keyword {}", arg[iarg]);
     }
+    // boundary solid rho_s: a clamped part of an elastic body, a boundary particle with a solid's mass
+    role_one = boundary ? phys::ROLE_BOUNDARY : (solid ? phys::ROLE_SOLID : phys::ROLE_FLUID);
   }
 
   int count = 0;
@@ -422,7 +425,7 @@ std::string PairSPHLSMFluid::type_coeffs(int i) const
 {
   std::string extra;
   if (roles[i] == phys::ROLE_BOUNDARY) extra = " boundary";
-  if (roles[i] == phys::ROLE_SOLID) extra = fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
+  if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0) extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
   return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
 }
 
