@@ -92,3 +92,24 @@ def test_errors(mode):
     assert res.error and "subcycle yes needs a fix sphlsm/solid" in res.error
     res = harness.run(mode, closed_box(steps=0, integrate="subcycle maybe"))
     assert res.error and "Expected boolean parameter" in res.error
+
+
+@pytest.mark.parametrize("split", [20, 21])
+def test_restart_continues(mode, tmp_path, split):
+    """write_restart after a whole step (20) or between the predictor and the
+    corrector (21: v^n, rho^n and the solid's predictor displacement travel in
+    the restart file), read_restart, the fixes given again: the run continues
+    the uninterrupted trajectory to round-off."""
+    total = 40
+    whole = harness.run(mode, closed_box(steps=total, integrate="cfl 0.2 subcycle yes"), atoms=ATOMS).check()
+    first = closed_box(steps=split, integrate="cfl 0.2 subcycle yes")
+    harness.run(mode, first + [f"write_restart {tmp_path}/c.restart"]).check()
+    fixes = [c for c in first if c.startswith(("fix solid", "fix iface", "fix sph"))]
+    again = ["atom_modify map array", f"read_restart {tmp_path}/c.restart", "fix p all property/atom rmass d_rho ghost yes",
+             "comm_modify vel yes", *fixes, f"run {total - split}"]
+    res = harness.run(mode, again, atoms=ATOMS).check()
+    assert list(res["type"]) == list(whole["type"])
+    d = res["x"] - whole["x"]
+    d -= 0.1 * np.round(d / 0.1)    # the periodic box is 0.1 wide: the restart may wrap an atom earlier
+    assert np.abs(d).max() <= 1e-12
+    assert np.abs(res["v"] - whole["v"]).max() <= 1e-9 * np.abs(whole["v"]).max()
