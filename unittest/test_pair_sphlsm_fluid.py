@@ -122,6 +122,8 @@ def test_modes_agree(mode, box_plain):
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 kernel gauss"), "kernel must be wendland or cubic, got gauss"),
     (("fix rho all property/atom d_rho ghost yes", "fix rho all property/atom d_rh ghost yes"), "requires the per-atom density d_rho"),
     (("comm_modify vel yes", "comm_modify vel no"), "requires 'comm_modify vel yes'"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 volume 1e-6"), "volume is for solid types: give 'solid rho_s'"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 solid 2000 volume 0"), "volume must be > 0"),
 ])
 def test_bad_input(change, message):
     cmds, _ = two_particles("laminar 1e-3")
@@ -132,18 +134,19 @@ def test_bad_input(change, message):
     assert res.error is not None and message in res.error, res.error
 
 
-def test_boundary_with_solid_mass(mode):
-    """'boundary solid rho_s' (a clamped part of an elastic body): the pair
-    force is the fluid formula with the SPH mass m rho0/rho_s for the second
-    particle; under fix sphlsm/integrate its density evolves and it does not
-    move.  The coefficients survive write_data (the coefficient line)."""
+@pytest.mark.parametrize("volume", [None, 1.5e-6])
+def test_boundary_with_solid_mass(mode, volume):
+    """'boundary solid rho_s [volume V]' (a clamped part of an elastic body):
+    the pair force is the fluid formula with the SPH mass m rho0/rho_s for the
+    second particle, or rho0 V with 'volume V'; under fix sphlsm/integrate its
+    density evolves and it does not move."""
     rho_s, dt = 2700.0, 1e-6
     cmds, h = two_particles("none")
     cmds = [c.replace("create_box 1 box", "create_box 2 box").replace("mass 1 0.001", "mass * 0.001")
             for c in cmds[:-1]]
     cmds = [c for c in cmds if not c.startswith("pair_coeff")]
     cmds += ["set atom 2 type 2", "set atom 2 d_rho 1005.0", "mass 2 0.0027", f"pair_coeff 1 1 {RHO0} {C0}",
-             f"pair_coeff 2 2 {RHO0} {C0} boundary solid {rho_s}", "run 0",
+             f"pair_coeff 2 2 {RHO0} {C0} boundary solid {rho_s}" + (f" volume {volume}" if volume else ""), "run 0",
              "variable fx equal fx[1]", "variable fy equal fy[1]", "variable fz equal fz[1]",
              "variable f0x equal $(v_fx)", "variable f0y equal $(v_fy)", "variable f0z equal $(v_fz)",
              f"fix sph all sphlsm/integrate dt {dt} xsph 0", "run 2",
@@ -154,7 +157,7 @@ def test_boundary_with_solid_mass(mode):
     d = xa - xb
     r = np.linalg.norm(d)
     grad = wendland(r, h)[1] * d / r
-    ma, mb = 0.001, 0.0027 * RHO0 / rho_s
+    ma, mb = 0.001, (RHO0 * volume if volume else 0.0027 * RHO0 / rho_s)
     f = -ma * mb * (tait(ra) / ra ** 2 + tait(rb) / rb ** 2) * grad
     assert [res.variables[k] for k in ("f0x", "f0y", "f0z")] == pytest.approx(f, rel=1e-10)
     assert res.variables["x2"] == 0.006                         # a boundary particle: not moved

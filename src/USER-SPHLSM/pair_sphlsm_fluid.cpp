@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), mass_scale(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
+    gamma(nullptr), mass_scale(nullptr), sph_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
   comm_forward = 1;
@@ -54,6 +54,7 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(c0);
     memory->destroy(gamma);
     memory->destroy(mass_scale);
+    memory->destroy(sph_mass);
     memory->destroy(roles);
   }
   memory->destroy(drho);
@@ -132,8 +133,9 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
     const int itype = type[i];
     if (roles[itype] == phys::ROLE_NONE) continue;
     const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i],
-                                           (rmass ? rmass[i] : mass[itype]) * mass_scale[itype], v[i][0], v[i][1],
-                                           v[i][2]};
+                                           phys::sph_mass(rmass ? rmass[i] : mass[itype], mass_scale[itype],
+                                                          sph_mass[itype]),
+                                           v[i][0], v[i][1], v[i][2]};
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -145,9 +147,11 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq[itype][jtype]) continue;
       const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j],
-                                             (rmass ? rmass[j] : mass[jtype]) * mass_scale[jtype], v[j][0], v[j][1],
-                                             v[j][2]};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(params, a, b, delx, dely, delz, rsq);
+                                             phys::sph_mass(rmass ? rmass[j] : mass[jtype], mass_scale[jtype],
+                                                            sph_mass[jtype]),
+                                             v[j][0], v[j][1], v[j][2]};
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(
+          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(roles[itype], roles[jtype]));
 
       f[i][0] += out.fx;
       f[i][1] += out.fy;
@@ -261,10 +265,12 @@ void PairSPHLSMFluid::allocate()
   memory->create(c0, n, "pair:c0");
   memory->create(gamma, n, "pair:gamma");
   memory->create(mass_scale, n, "pair:mass_scale");
+  memory->create(sph_mass, n, "pair:sph_mass");
   memory->create(roles, n, "pair:roles");
   for (int i = 0; i < n; i++) {
     roles[i] = phys::ROLE_NONE;
     mass_scale[i] = 1.0;
+    sph_mass[i] = 0.0;
     rho0[i] = c0[i] = 0.0;
     gamma[i] = 7.0;
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
@@ -272,7 +278,7 @@ void PairSPHLSMFluid::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I rho0 c0 [gamma g] [boundary] [solid rho_s]
+   pair_coeff I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]
      fluid, boundary or SPH-LSM type (an SPH-LSM particle of solid density
      rho_s takes part in SPH with the mass of its volume of fluid)
    pair_coeff I J    I, J interact (also by mixing)
@@ -287,11 +293,11 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   const bool props = narg > 2;
-  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0;
+  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0, volume_one = 0.0;
   int role_one = phys::ROLE_FLUID;
   bool boundary = false, solid = false;
   if (props) {
-    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s]");
+    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
     if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
@@ -313,11 +319,20 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         solid = true;
         scale_one = rho0_one / rho_s;
         iarg += 2;
+      } else if (strcmp(arg[iarg], "volume") == 0) {
+        if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid volume", error);
+        volume_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (volume_one <= 0.0)
+          error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid volume must be > 0 (the volume a particle stands for, "
+                     "e.g. L^3 of its lattice), got {}", volume_one);
+        iarg += 2;
       } else
         error->all(FLERR, iarg, "Unknown pair_coeff sphlsm/fluid keyword {}", arg[iarg]);
     }
     // boundary solid rho_s: a clamped part of an elastic body, a boundary particle with a solid's mass
     role_one = boundary ? phys::ROLE_BOUNDARY : (solid ? phys::ROLE_SOLID : phys::ROLE_FLUID);
+    if (volume_one > 0.0 && !solid)
+      error->all(FLERR, "Pair_coeff sphlsm/fluid volume is for solid types: give 'solid rho_s' too");
   }
 
   int count = 0;
@@ -330,6 +345,7 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         gamma[i] = gamma_one;
         roles[i] = role_one;
         mass_scale[i] = scale_one;
+        sph_mass[i] = rho0_one * volume_one;
       }
       setflag[i][j] = 1;
       count++;
@@ -370,6 +386,7 @@ void PairSPHLSMFluid::write_restart(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++) {
     fwrite(&roles[i], sizeof(int), 1, fp);
     fwrite(&mass_scale[i], sizeof(double), 1, fp);
+    fwrite(&sph_mass[i], sizeof(double), 1, fp);
     fwrite(&rho0[i], sizeof(double), 1, fp);
     fwrite(&c0[i], sizeof(double), 1, fp);
     fwrite(&gamma[i], sizeof(double), 1, fp);
@@ -388,12 +405,14 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
     if (me == 0) {
       utils::sfread(FLERR, &roles[i], sizeof(int), 1, fp, nullptr, error);
       utils::sfread(FLERR, &mass_scale[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &sph_mass[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &rho0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
     }
     MPI_Bcast(&roles[i], 1, MPI_INT, 0, world);
     MPI_Bcast(&mass_scale[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&sph_mass[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&rho0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
@@ -426,6 +445,7 @@ std::string PairSPHLSMFluid::type_coeffs(int i) const
   std::string extra;
   if (roles[i] == phys::ROLE_BOUNDARY) extra = " boundary";
   if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0) extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
+  if (sph_mass[i] > 0.0) extra += fmt::format(" volume {:.15g}", sph_mass[i] / rho0[i]);
   return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
 }
 

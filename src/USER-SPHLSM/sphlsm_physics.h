@@ -347,6 +347,24 @@ namespace phys {
     return true;
   }
 
+  /// Which interacting pairs take delta-SPH density diffusion: none with an
+  /// SPH-LSM particle.  Its density is the pressure with which a body holds
+  /// the fluid (or a wall) off, as a boundary particle's is; diffused, the
+  /// contact pressure under a body resting on the floor leaks away and the
+  /// body sinks into the wall (examples/boxdrop, rho_s = 1500).
+  SPHLSM_INLINE bool sph_diffuses(int role_a, int role_b)
+  {
+    return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
+  }
+
+  /// The mass a particle has in SPH sums: `fixed` (rho0 times the volume it
+  /// stands for, pair_coeff ... volume V) if set, else its mass times `scale`
+  /// (rho0/rho_s for an SPH-LSM type: the fluid its volume m/rho_s holds; 1 for fluid).
+  template <class T> SPHLSM_INLINE T sph_mass(T m, T scale, T fixed)
+  {
+    return fixed > T(0) ? fixed : m * scale;
+  }
+
   enum SPHViscosity { VISC_NONE = 0, VISC_LAMINAR = 1, VISC_ARTIFICIAL = 2 };
   enum SPHDiffusion { DIFF_NONE = 0, DIFF_MOLTENI = 1 };
 
@@ -387,7 +405,8 @@ namespace phys {
   /// and prm.diffusion: a term a scene does not use is not in its loop.
   template <class T, int KERNEL, int VISC, int DIFF, int XSPH>
   SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
-                                               const FluidParticle<T> &b, T delx, T dely, T delz, T rsq)
+                                               const FluidParticle<T> &b, T delx, T dely, T delz, T rsq,
+                                               bool diffuse = true)
   {
     const T r = sqrt(rsq);
     const auto k = sph_kernel_q<T, KERNEL>(r * prm.hinv, prm.norm, prm.hinv);
@@ -414,7 +433,7 @@ namespace phys {
     const T vdw = vr * k.fac;    // v_ab . grad_a W_ab (= v_ba . grad_b W_ba)
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
-    if (DIFF == DIFF_MOLTENI) {
+    if (DIFF == DIFF_MOLTENI && diffuse) {
       const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
       out.drho_a += d * b.mass / b.rho;
       out.drho_b -= d * a.mass / a.rho;

@@ -216,6 +216,8 @@ int main()
         char name[64];
         std::snprintf(name, sizeof(name), "sph_interacts %d %d", a, b);
         close(name, sph_interacts(a, b) ? 1.0 : 0.0, want[a][b], 0.0);
+        std::snprintf(name, sizeof(name), "sph_diffuses %d %d", a, b);
+        close(name, sph_diffuses(a, b) ? 1.0 : 0.0, (a == ROLE_SOLID || b == ROLE_SOLID) ? 0.0 : 1.0, 0.0);
       }
   }
 
@@ -255,6 +257,12 @@ int main()
               close("pair fz antisymmetric", ab.fz, -ba.fz, 1e-13);
               close("pair drho symmetric", ab.drho_a, ba.drho_b, 1e-13);
               close("xsph weights", ab.xw_a, ba.xw_b, 1e-13);
+              // diffuse = false (a pair with an SPH-LSM particle): continuity alone, m_b v_ab . grad W
+              const auto nd = sph_fluid_pair<double, K, V, D, X>(prm, a, b, 0.006, 0.004, -0.003, 0.000061, false);
+              const double vr = (a.vx - b.vx) * 0.006 + (a.vy - b.vy) * 0.004 - (a.vz - b.vz) * 0.003;
+              const double fac = sph_kernel_q<double, K>(std::sqrt(0.000061) / prm.h, prm.norm, 1.0 / prm.h).fac;
+              close("no diffusion: continuity only", nd.drho_a, b.mass * vr * fac, 1e-12);
+              close("diffusion changes the rate", D && nd.drho_a == ab.drho_a ? 1.0 : 0.0, 0.0, 0.0);
               variants++;
             });
           }
