@@ -46,6 +46,15 @@ CASES = {
                   "examples/boxdrop/boxdrop.py",
                   ["--rhos", "500", "--tend", "2.0", "--average", "0.9"],
                   ["--rhos", "500", "1500", "--tend", "4.0", "--mode", "kk", "--plots"]),
+    "plate2d": ("water column on a clamped aluminium plate (O'Connor & Rogers 2021), 2-D, sub-cycled: "
+                "mid-span deflection vs plate theory",
+                "examples/plate/plate.py",
+                ["--tend", "0.3", "--window", "0.15", "0.3"],
+                ["--tend", "0.5", "--plots"]),
+    "gate2d": ("dam break through a rubber gate (Antoci et al. 2007), 2-D: free-end displacement, stability",
+               "examples/gate/gate.py",
+               ["--tend", "0.1"],
+               ["--tend", "0.4", "--plots"]),
 }
 
 
@@ -68,11 +77,16 @@ def main():
             continue
         summaries.append(json.loads((out / "summary.json").read_text()))
     print(f"\n{'case':<12} {'metric':<28} {'value':>12} {'reference':>12} {'error':>8} {'tol':>6} {'pass':>5} {'wall (s)':>8}")
+    def num(x, fmt):
+        return format(x, fmt) if isinstance(x, (int, float)) else format("-", ">" + fmt.split(".")[0].rstrip("g%f"))
+
     for s in summaries:
         for m in s["metrics"]:
-            print(f"{s['case']:<12} {m['name']:<28} {m['value']:12.5g} {m['reference']:12.5g} "
-                  f"{100 * m['error']:7.1f}% {100 * m['tolerance']:5.0f}% {'yes' if m['pass'] else 'NO':>5} "
-                  f"{s['wall_s']:8.1f}")
+            err = num(100 * m["error"], "7.1f") + "%" if m["error"] is not None else num(None, "8")
+            tol = num(100 * m["tolerance"], "5.0f") + "%" if m["tolerance"] is not None else num(None, "6")
+            ok = "-" if m["pass"] is None else ("yes" if m["pass"] else "NO")
+            print(f"{s['case']:<12} {m['name']:<28} {num(m['value'], '12.5g')} {num(m['reference'], '12.5g')} "
+                  f"{err} {tol} {ok:>5} {s['wall_s']:8.1f}")
     print(f"\nsummaries under {results}")
     return 1 if failed else 0
 

@@ -22,7 +22,6 @@ rho0, total mass constant.
 """
 
 import argparse
-import math
 import sys
 import time
 from pathlib import Path
@@ -33,7 +32,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from sphlsm.run import instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, gather, instance, metric, write_summary  # noqa: E402
 
 RHO0, W, D, A, G = 1000.0, 1.0, 0.5, 0.2, 9.81
 
@@ -56,14 +55,6 @@ def inside(points, polygon):
     return cross.sum(axis=1) % 2 == 1
 
 
-def gather(lmp):
-    n = lmp.get_natoms()
-    return (np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3).copy(),
-            np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n).copy(),
-            np.ctypeslib.as_array(lmp.gather("d_rho", 1, 1)).reshape(n).copy(),
-            np.ctypeslib.as_array(lmp.gather("rmass", 1, 1)).reshape(n).copy())
-
-
 def outer_ring(x0, body):
     """Indices of the box's outer particles in order around it (from the start lattice)."""
     idx = np.flatnonzero(body)
@@ -84,34 +75,23 @@ def run(rhos, tend, dp, mode, average, E, out=None):
     lmp.file(str(HERE / "in.boxdrop2d"))
     lmp.command("thermo 2000")
     lmp.command("run 0 post no")
-    x0, types, _, m0 = gather(lmp)
-    natoms = len(types)
-    body = types >= 3
-    ring = outer_ring(x0, body)
-    mass0 = m0.sum()
-    hist, checks = [], []
+    x0, types, _, _ = gather(lmp)
+    ring = outer_ring(x0, types >= 3)
+    checks, hist, n_in_max = Checks(lmp, RHO0), [], 0
     t0, steps = time.perf_counter(), 0
     next_check = 0.1
-    worst = {"rho_dev": 0.0, "fluid_inside": 0, "mass_dev": 0.0}
     while lmp.get_thermo("time") < tend:
-        lmp.command("run 100 pre no post no")
+        if not checks.advance(100):
+            break
         steps += 100
         t = lmp.get_thermo("time")
         hist.append([t, lmp.extract_variable("ybox"), lmp.extract_variable("vbox"),
                      lmp.extract_fix("iface", 0, 1, 2), lmp.extract_fix("iface", 0, 1, 3), lmp.extract_fix("sph", 0, 1, 5)])
         if t >= next_check or t >= tend:
             next_check += 0.1
-            x, types, rho, m = gather(lmp)
-            fluid = types == 1
-            poly = x[ring, :2]
-            n_in = int(inside(x[fluid, :2], poly).sum())
-            dev = float(np.abs(rho[fluid] / RHO0 - 1).max())
-            checks.append({"t": t, "natoms": len(types), "finite": bool(np.isfinite(x).all() and np.isfinite(rho).all()),
-                           "fluid_inside": n_in, "rho_dev": dev, "mass": float(m.sum())})
-            worst["rho_dev"] = max(worst["rho_dev"], dev)
-            worst["fluid_inside"] = max(worst["fluid_inside"], n_in)
-            worst["mass_dev"] = max(worst["mass_dev"], abs(m.sum() / mass0 - 1))
-            if not checks[-1]["finite"] or len(types) != natoms:
+            x, types, go_on = checks.take(t)
+            n_in_max = max(n_in_max, int(inside(x[types == 1, :2], x[ring, :2]).sum()))
+            if not go_on:
                 break
     wall = time.perf_counter() - t0
     lmp.close()
@@ -120,8 +100,10 @@ def run(rhos, tend, dp, mode, average, E, out=None):
     y_ref, fate = reference_height(rhos, dp)
     return {"rhos": rhos, "dp": dp, "E": E, "fate": fate, "y_mean": float(h[late, 1].mean()),
             "y_min": float(h[late, 1].min()), "y_max": float(h[late, 1].max()), "y_ref": y_ref,
-            "history": h.tolist(), "checks": checks, "worst": worst, "stable": bool(all(c["finite"] and c["natoms"] == natoms for c in checks)),
-            "steps": steps, "wall_s": wall, "particles": natoms, "tend": float(h[-1, 0])}
+            "history": h.tolist(), "checks": checks.rows, "worst": dict(checks.worst, fluid_inside=n_in_max),
+            "stable": checks.stable, "failure": checks.failure, "check_metrics": checks.metrics(f"_rhos{rhos:g}"),
+            "steps": steps, "wall_s": wall,
+            "particles": checks.natoms, "tend": float(h[-1, 0])}
 
 
 def main(argv=None):
@@ -144,14 +126,13 @@ def main(argv=None):
         runs.append(r)
         err = (r["y_mean"] - r["y_ref"]) / a.dp    # in particle spacings
         metrics.append(metric(f"height_rhos{rhos:g}_in_dp", r["y_mean"], r["y_ref"], err, 1.0))
-        metrics.append(metric(f"rho_dev_rhos{rhos:g}", r["worst"]["rho_dev"], 0.0, r["worst"]["rho_dev"], 0.03))
         metrics.append(metric(f"fluid_in_box_rhos{rhos:g}", r["worst"]["fluid_inside"], 0, r["worst"]["fluid_inside"], 0))
-        metrics.append(metric(f"mass_dev_rhos{rhos:g}", r["worst"]["mass_dev"], 0.0, r["worst"]["mass_dev"], 1e-12))
-        metrics.append(metric(f"stable_rhos{rhos:g}", float(r["stable"]), 1.0, 0.0 if r["stable"] else 1.0, 0.0))
+        metrics.extend(r["check_metrics"])
         print(f"rhos = {rhos:g} ({r['fate']}): centre {r['y_mean']:.4f} m (range {r['y_min']:.4f}-{r['y_max']:.4f} over the "
               f"last {a.average} s), buoyancy {r['y_ref']:.4f} m, error {err:+.2f} dp; max |rho/rho0-1| "
               f"{100 * r['worst']['rho_dev']:.2f} %, fluid inside {r['worst']['fluid_inside']}, "
-              f"stable {r['stable']}, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s")
+              f"stable {r['stable']}{' (' + r['failure'].splitlines()[0] + ')' if r['failure'] else ''}, "
+              f"{r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s to t = {r['tend']:.2f} s")
     summary = write_summary(out, "boxdrop2d", runs, metrics,
                             "height error in particle spacings dp (tolerance 1 dp); steps are LAMMPS half steps; "
                             "history rows: t, y_cm, vy_cm, n_LSM, n_SPH-LSM, sub-steps")

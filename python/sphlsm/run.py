@@ -30,3 +30,81 @@ def write_summary(out, case, runs, metrics, notes=""):
         Path(out).mkdir(parents=True, exist_ok=True)
         (Path(out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
     return summary
+
+
+def gather(lmp):
+    """Positions, types, densities and masses of all atoms, in atom-ID order (numpy)."""
+    import numpy as np
+    n = lmp.get_natoms()
+    return (np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3).copy(),
+            np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n).copy(),
+            np.ctypeslib.as_array(lmp.gather("d_rho", 1, 1)).reshape(n).copy(),
+            np.ctypeslib.as_array(lmp.gather("rmass", 1, 1)).reshape(n).copy())
+
+
+class Checks:
+    """The stability checks of the coupled examples, taken now and then over a
+    run: no atom lost, no NaN, the largest |rho/rho0 - 1| of the fluid (type
+    `fluid`), total mass constant; `worst` keeps the extremes, with the time
+    of the largest density deviation."""
+
+    def __init__(self, lmp, rho0=1000.0, fluid=1):
+        _, types, _, m = gather(lmp)
+        self.lmp, self.rho0, self.fluid = lmp, rho0, fluid
+        self.natoms, self.mass0 = len(types), float(m.sum())
+        self.rows = []
+        self.worst = {"rho_dev": 0.0, "t_rho_dev": 0.0, "mass_dev": 0.0}
+
+    def take(self, t):
+        """Check at time t; returns (x, types) for the caller's own checks and whether to go on."""
+        import numpy as np
+        x, types, rho, m = gather(self.lmp)
+        dev = float(np.abs(rho[types == self.fluid] / self.rho0 - 1).max())
+        row = {"t": t, "natoms": len(types), "finite": bool(np.isfinite(x).all() and np.isfinite(rho).all()),
+               "rho_dev": dev, "mass": float(m.sum())}
+        self.rows.append(row)
+        if dev > self.worst["rho_dev"]:
+            self.worst["rho_dev"], self.worst["t_rho_dev"] = dev, t
+        self.worst["mass_dev"] = max(self.worst["mass_dev"], abs(row["mass"] / self.mass0 - 1))
+        return x, types, row["finite"] and row["natoms"] == self.natoms
+
+    def advance(self, steps):
+        """Run `steps` more steps; a LAMMPS error (lost atoms, NaN) ends the run
+        as a failed check instead of the script.  Returns whether to go on."""
+        try:
+            self.lmp.command(f"run {steps} pre no post no")
+            return True
+        except Exception as e:    # the lammps module raises a plain Exception
+            self.failure = str(e).strip()
+            return False
+
+    failure = None
+
+    @property
+    def stable(self):
+        return self.failure is None and all(r["finite"] and r["natoms"] == self.natoms for r in self.rows)
+
+    def metrics(self, suffix="", rho_tol=0.03):
+        w = self.worst
+        return [metric(f"rho_dev{suffix}", w["rho_dev"], 0.0, w["rho_dev"], rho_tol),
+                metric(f"mass_dev{suffix}", w["mass_dev"], 0.0, w["mass_dev"], 1e-12),
+                metric(f"stable{suffix}", float(self.stable), 1.0, 0.0 if self.stable else 1.0, 0.0)]
+
+
+def coupled_arguments(ap, tend, dp, chunk):
+    """The command-line options the coupled examples share."""
+    ap.add_argument("--tend", type=float, default=tend)
+    ap.add_argument("--dp", type=float, default=dp)
+    ap.add_argument("--zeta", type=float, default=0.05, help="damping ratio of one connection")
+    ap.add_argument("--ct", type=float, default=0.5, help="elastic time-step coefficient (seed Eq. 25)")
+    ap.add_argument("--sub", default="yes", choices=["yes", "no"], help="solid sub-cycling")
+    ap.add_argument("--chunk", type=int, default=chunk, help="LAMMPS steps between samples")
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--plots", action="store_true")
+    ap.add_argument("--out")
+
+
+def coupled_variables(a):
+    """-var arguments of the shared options."""
+    return ["-var", "dp", str(a.dp), "-var", "zeta", str(a.zeta), "-var", "ct", str(a.ct), "-var", "sub", a.sub,
+            "-var", "drive", "1"]

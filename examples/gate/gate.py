@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Dam break through an elastic gate (Antoci, Gallati & Sibilla 2007), 2-D:
+displacement of the gate's free end against time, stability.
+
+    python3 gate.py [--tend 0.4] [--E 10e6] [--nu 0.45] [--dp 0.0025] [--mode plain|kk] [--out DIR] [--plots]
+
+Runs in.gate2d: a water column 0.1 m x 0.14 m held by a rubber gate
+(rho = 1100 kg/m^3, E = 10 MPa, nu = 0.45; the literature quotes 7.8-12 MPa
+and 0.4-0.49) clamped at its top, its free end 2.5 mm above the floor.  At
+dp = 2.5 mm the gate is 3 particles thick (0.005 m edge to edge) and its
+free length is 32 spacings, 0.080 m (the experiment's 0.079 m, +1.3 %).
+Writes the horizontal and vertical displacement of the free end (the centre
+of its 3 particles) every sample to gate2d.csv and to the summary.  The
+experiment's curves (Antoci et al. 2007, Fig. 6) are not stored here: compare
+against the paper; this case gates only stability.  Checked every 0.02 s:
+no atom lost, no NaN, fluid density within 3 % of rho0, total mass constant.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+from sphlsm.run import Checks, coupled_arguments, coupled_variables, instance, metric, write_summary  # noqa: E402
+
+RHO0 = 1000.0
+
+
+def run(a, out=None):
+    lmp = instance(a.mode, extra=coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu),
+                                                        "-var", "cfac", str(a.cfac)])
+    lmp.command(f"log {out / 'log.gate2d' if out else 'none'}")
+    lmp.file(str(HERE / "in.gate2d"))
+    lmp.command("thermo 2000")
+    lmp.command("run 0 post no")
+    checks = Checks(lmp, RHO0)
+    hist = [[0.0, 0.0, 0.0, lmp.extract_fix("sph", 0, 1, 5), lmp.extract_fix("iface", 0, 1, 3)]]
+    t0, steps, next_check = time.perf_counter(), 0, 0.02
+    while lmp.get_thermo("time") < a.tend:
+        if not checks.advance(a.chunk):
+            break
+        steps += a.chunk
+        t = lmp.get_thermo("time")
+        hist.append([t, lmp.extract_variable("ux"), lmp.extract_variable("uy"), lmp.extract_fix("sph", 0, 1, 5),
+                     lmp.extract_fix("iface", 0, 1, 3)])
+        if t >= next_check or t >= a.tend:
+            next_check += 0.02
+            if not checks.take(t)[2]:
+                break
+    wall = time.perf_counter() - t0
+    lmp.close()
+    h = np.array(hist)
+    return {"dp": a.dp, "E": a.E, "nu": a.nu, "zeta": a.zeta, "ct": a.ct, "sub": a.sub,
+            "ux_max": float(h[:, 1].max()), "t_ux_max": float(h[np.argmax(h[:, 1]), 0]),
+            "uy_max": float(h[:, 2].max()), "t_uy_max": float(h[np.argmax(h[:, 2]), 0]),
+            "nsub_median": float(np.median(h[1:, 3])), "history": h.tolist(), "checks": checks.rows,
+            "worst": checks.worst, "stable": checks.stable, "failure": checks.failure, "check_metrics": checks.metrics(),
+            "steps": steps, "wall_s": wall, "particles": checks.natoms, "tend": float(h[-1, 0])}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    coupled_arguments(ap, tend=0.4, dp=0.0025, chunk=50)
+    ap.add_argument("--E", type=float, default=10.0e6)
+    ap.add_argument("--nu", type=float, default=0.45)
+    ap.add_argument("--cfac", type=float, default=10.0, help="c0 = cfac sqrt(g H)")
+    a = ap.parse_args(argv)
+    out = Path(a.out) if a.out else None
+    if out:
+        out.mkdir(parents=True, exist_ok=True)
+    r = run(a, out)
+    metrics = [metric("ux_max", r["ux_max"], None, None, None),
+               metric("uy_max", r["uy_max"], None, None, None),
+               *r["check_metrics"],
+               metric("end_time", r["tend"], a.tend, r["tend"] / a.tend - 1, 0.01)]
+    print(f"free end: ux max {1e3 * r['ux_max']:.1f} mm at t = {r['t_ux_max']:.3f} s, uy max {1e3 * r['uy_max']:.1f} mm "
+          f"at t = {r['t_uy_max']:.3f} s; {r['nsub_median']:.0f} sub-steps; max |rho/rho0-1| "
+          f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.2f} s), stable {r['stable']} to "
+          f"t = {r['tend']:.3f} s, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s")
+    summary = write_summary(out, "gate2d", [r], metrics,
+                            "displacements of the free end in m; no experimental reference stored (Antoci et al. 2007, "
+                            "Fig. 6); steps are LAMMPS half steps; history rows: t, ux, uy, sub-steps, n_SPH-LSM")
+    if out:
+        np.savetxt(out / "gate2d.csv", np.array(r["history"])[:, :3], delimiter=",", header="t_s,ux_m,uy_m",
+                   comments="")
+    if out and a.plots:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        h = np.array(r["history"])
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        ax.plot(h[:, 0], 1e3 * h[:, 1], label="horizontal")
+        ax.plot(h[:, 0], 1e3 * h[:, 2], label="vertical")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("free-end displacement (mm)")
+        ax.set_title(f"elastic gate, E = {a.E / 1e6:g} MPa, nu = {a.nu:g}")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / "gate2d_displacement.png", dpi=120)
+    return summary
+
+
+if __name__ == "__main__":
+    main()
