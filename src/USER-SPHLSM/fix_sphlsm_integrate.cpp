@@ -332,13 +332,10 @@ void FixSPHLSMIntegrate::sub_restart()
 {
   double **x = atom->x, **v = atom->v;
   double **v_n = atom->darray[iv_n], **dx = atom->darray[idx];
-  const int *amask = atom->mask;
+  const int *type = atom->type, *amask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(amask[i] & groupbit) || !(amask[i] & solidbit)) continue;
-    for (int d = 0; d < 3; d++) {
-      x[i][d] -= dx[i][d];
-      v[i][d] = v_n[i][d];
-    }
+    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
+    for (int d = 0; d < 3; d++) phys::lsm_restart(x[i][d], v[i][d], dx[i][d], v_n[i][d]);
   }
 }
 
@@ -348,7 +345,7 @@ void FixSPHLSMIntegrate::sub_kick(double c)
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int *type = atom->type, *amask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(amask[i] & groupbit) || !(amask[i] & solidbit) || pair->is_boundary(type[i])) continue;
+    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
     const double minv = 1.0 / (rmass ? rmass[i] : mass[type[i]]);
     for (int d = 0; d < 3; d++) phys::lsm_kick(v[i][d], fslow[3 * i + d], f[i][d], minv, c);
   }
@@ -360,11 +357,8 @@ void FixSPHLSMIntegrate::sub_drift(double ds, int track)
   double **x = atom->x, **v = atom->v, **dx = atom->darray[idx];
   const int *type = atom->type, *amask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(amask[i] & groupbit) || !(amask[i] & solidbit) || pair->is_boundary(type[i])) continue;
-    for (int d = 0; d < 3; d++) {
-      x[i][d] += ds * v[i][d];
-      if (track) dx[i][d] = (track > 0 ? dx[i][d] : 0.0) + ds * v[i][d];
-    }
+    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
+    for (int d = 0; d < 3; d++) phys::lsm_drift(x[i][d], dx[i][d], v[i][d], ds, track);
   }
 }
 

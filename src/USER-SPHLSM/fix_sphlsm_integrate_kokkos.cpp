@@ -163,19 +163,18 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::zero_forc
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_restart()
 {
-  atomKK->sync(execution_space, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
+  atomKK->sync(execution_space, X_MASK | V_MASK | TYPE_MASK | MASK_MASK | DARRAY_MASK);
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
+  auto props = kpair->d_props;
   const int bit = groupbit, sbit = solidbit;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!(mask(i) & bit) || !(mask(i) & sbit)) return;
-    for (int d = 0; d < 3; d++) {
-      x(i, d) -= dx(i, d);
-      v(i, d) = v_n(i, d);
-    }
+    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+    for (int d = 0; d < 3; d++) phys::lsm_restart(x(i, d), v(i, d), double(dx(i, d)), double(v_n(i, d)));
   });
   atomKK->modified(execution_space, X_MASK | V_MASK);
 }
@@ -193,7 +192,7 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(
   auto fl = d_fslow;
   const int bit = groupbit, sbit = solidbit, rmass_flag = atom->rmass_flag;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!(mask(i) & bit) || !(mask(i) & sbit) || props(type(i)).role == phys::ROLE_BOUNDARY) return;
+    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
     const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
     for (int d = 0; d < 3; d++) phys::lsm_kick(v(i, d), fl(i, d), double(f(i, d)), minv, c);
   });
@@ -211,11 +210,8 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_drift
   auto props = kpair->d_props;
   const int bit = groupbit, sbit = solidbit;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!(mask(i) & bit) || !(mask(i) & sbit) || props(type(i)).role == phys::ROLE_BOUNDARY) return;
-    for (int d = 0; d < 3; d++) {
-      x(i, d) += ds * v(i, d);
-      if (track) dx(i, d) = (track > 0 ? double(dx(i, d)) : 0.0) + ds * v(i, d);
-    }
+    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+    for (int d = 0; d < 3; d++) phys::lsm_drift(x(i, d), dx(i, d), double(v(i, d)), ds, track);
   });
   atomKK->modified(execution_space, X_MASK | (track ? DARRAY_MASK : 0));
 }

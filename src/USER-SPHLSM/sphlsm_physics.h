@@ -488,12 +488,35 @@ namespace phys {
     x += T(0.5) * dt * (v + eps * xsph);
   }
 
-  /// Solid sub-cycling (multiple time stepping), one component of one particle:
-  /// the kick v += c (f_slow + f_fast)/m of a velocity-Verlet sub-step, with
-  /// the fluid's (slow) force held over the fluid step; the drift is x += ds v.
+  /// Solid sub-cycling (multiple time stepping): which atoms take the
+  /// sub-steps: those of the integrator's group that belong to a sphlsm/solid
+  /// group and are not boundary particles (a clamp does not move).
+  SPHLSM_INLINE bool lsm_substepped(int mask, int groupbit, int solidbit, bool boundary)
+  {
+    return (mask & groupbit) && (mask & solidbit) && !boundary;
+  }
+
+  /// One component of one particle: the kick v += c (f_slow + f_fast)/m of a
+  /// velocity-Verlet sub-step, with the fluid's (slow) force held over the
+  /// fluid step.
   template <class T, class R> SPHLSM_INLINE void lsm_kick(R &&v, T f_slow, T f_fast, T minv, T c)
   {
     v += c * (f_slow + f_fast) * minv;
+  }
+
+  /// The drift x += ds v; track 1 adds it to the predictor's displacement dx,
+  /// -1 starts dx with it, 0 leaves dx.
+  template <class T, class R, class D> SPHLSM_INLINE void lsm_drift(R &&x, D &&dx, T v, T ds, int track)
+  {
+    x += ds * v;
+    if (track) dx = (track > 0 ? T(dx) : T(0)) + ds * v;
+  }
+
+  /// The corrector starts again from step n: x^n = x^{n+1/2} - dx, v = v^n.
+  template <class T, class R, class S> SPHLSM_INLINE void lsm_restart(R &&x, S &&v, T dx, T v_n)
+  {
+    x -= dx;
+    v = v_n;
   }
 
   /// Sub-steps for an interval dt with a stable sub-step dt_stable (at least 1).
