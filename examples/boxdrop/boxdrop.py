@@ -23,7 +23,6 @@ rho0, total mass constant.
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +31,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from sphlsm.run import Checks, gather, instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, gather, metric, start, write_summary  # noqa: E402
 
 RHO0, W, D, A, G = 1000.0, 1.0, 0.5, 0.2, 9.81
 
@@ -55,12 +54,12 @@ def inside(points, polygon):
     return cross.sum(axis=1) % 2 == 1
 
 
-def outer_ring(x0, body):
-    """Indices of the box's outer particles in order around it (from the start lattice)."""
+def outer_ring(x0, body, dp):
+    """Indices of the box's outer particles in order around it (from the start lattice, spacing dp)."""
     idx = np.flatnonzero(body)
     xb = x0[idx]
-    i = np.rint((xb[:, 0] - xb[:, 0].min()) / (xb[:, 0].max() - xb[:, 0].min()) * 20).astype(int)
-    j = np.rint((xb[:, 1] - xb[:, 1].min()) / (xb[:, 1].max() - xb[:, 1].min()) * 20).astype(int)
+    i = np.rint((xb[:, 0] - xb[:, 0].min()) / dp).astype(int)
+    j = np.rint((xb[:, 1] - xb[:, 1].min()) / dp).astype(int)
     at = {(a, b): k for a, b, k in zip(i, j, idx)}
     n = i.max()
     ring = [(a, 0) for a in range(n)] + [(n, b) for b in range(n)] + [(a, n) for a in range(n, 0, -1)] \
@@ -70,37 +69,26 @@ def outer_ring(x0, body):
 
 def run(rhos, tend, dp, mode, average, E, out=None):
     args = ["-var", "rhos", str(rhos), "-var", "dp", str(dp), "-var", "E", str(E), "-var", "drive", "1"]
-    lmp = instance(mode, extra=args)
-    lmp.command(f"log {out / f'log.rhos{rhos:g}' if out else 'none'}")
-    lmp.file(str(HERE / "in.boxdrop2d"))
-    lmp.command("thermo 2000")
-    lmp.command("run 0 post no")
+    lmp = start(mode, HERE / "in.boxdrop2d", args, out / f"log.rhos{rhos:g}" if out else None)
     x0, types, _, _ = gather(lmp)
-    ring = outer_ring(x0, types >= 3)
-    checks, hist, n_in_max = Checks(lmp, RHO0), [], 0
-    t0, steps = time.perf_counter(), 0
-    next_check = 0.1
-    while lmp.get_thermo("time") < tend:
-        if not checks.advance(100):
-            break
-        steps += 100
-        t = lmp.get_thermo("time")
-        hist.append([t, lmp.extract_variable("ybox"), lmp.extract_variable("vbox"),
-                     lmp.extract_fix("iface", 0, 1, 2), lmp.extract_fix("iface", 0, 1, 3), lmp.extract_fix("sph", 0, 1, 5)])
-        if t >= next_check or t >= tend:
-            next_check += 0.1
-            x, types, go_on = checks.take(t)
-            n_in_max = max(n_in_max, int(inside(x[types == 1, :2], x[ring, :2]).sum()))
-            if not go_on:
-                break
-    wall = time.perf_counter() - t0
+    ring = outer_ring(x0, types >= 3, dp)
+    checks, n_in_max = Checks(lmp, RHO0), [0]
+
+    def sample(t):
+        return [t, lmp.extract_variable("ybox"), lmp.extract_variable("vbox"), lmp.extract_fix("iface", 0, 1, 2),
+                lmp.extract_fix("iface", 0, 1, 3), lmp.extract_fix("sph", 0, 1, 5)]
+
+    def fluid_inside(x, types):
+        n_in_max[0] = max(n_in_max[0], int(inside(x[types == 1, :2], x[ring, :2]).sum()))
+
+    hist, steps, wall = checks.drive(tend, 100, 0.1, sample, fluid_inside)
     lmp.close()
     h = np.array(hist)
     late = h[:, 0] >= tend - average
     y_ref, fate = reference_height(rhos, dp)
     return {"rhos": rhos, "dp": dp, "E": E, "fate": fate, "y_mean": float(h[late, 1].mean()),
             "y_min": float(h[late, 1].min()), "y_max": float(h[late, 1].max()), "y_ref": y_ref,
-            "history": h.tolist(), "checks": checks.rows, "worst": dict(checks.worst, fluid_inside=n_in_max),
+            "history": h.tolist(), "checks": checks.rows, "worst": dict(checks.worst, fluid_inside=n_in_max[0]),
             "stable": checks.stable, "failure": checks.failure, "check_metrics": checks.metrics(f"_rhos{rhos:g}"),
             "steps": steps, "wall_s": wall,
             "particles": checks.natoms, "tend": float(h[-1, 0])}

@@ -18,7 +18,6 @@ no atom lost, no NaN, fluid density within 3 % of rho0, total mass constant.
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -27,35 +26,24 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from sphlsm.run import Checks, coupled_arguments, coupled_variables, instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, coupled_arguments, coupled_variables, metric, start, write_summary  # noqa: E402
 
 RHO0 = 1000.0
 
 
 def run(a, out=None):
-    lmp = instance(a.mode, extra=coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu),
-                                                        "-var", "cfac", str(a.cfac)])
-    lmp.command(f"log {out / 'log.gate2d' if out else 'none'}")
-    lmp.file(str(HERE / "in.gate2d"))
-    lmp.command("thermo 2000")
-    lmp.command("run 0 post no")
+    extra = coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu), "-var", "cfac", str(a.cfac)]
+    lmp = start(a.mode, HERE / "in.gate2d", extra, out / "log.gate2d" if out else None)
     checks = Checks(lmp, RHO0)
-    hist = [[0.0, 0.0, 0.0, lmp.extract_fix("sph", 0, 1, 5), lmp.extract_fix("iface", 0, 1, 3)]]
-    t0, steps, next_check = time.perf_counter(), 0, 0.02
-    while lmp.get_thermo("time") < a.tend:
-        if not checks.advance(a.chunk):
-            break
-        steps += a.chunk
-        t = lmp.get_thermo("time")
-        hist.append([t, lmp.extract_variable("ux"), lmp.extract_variable("uy"), lmp.extract_fix("sph", 0, 1, 5),
-                     lmp.extract_fix("iface", 0, 1, 3)])
-        if t >= next_check or t >= a.tend:
-            next_check += 0.02
-            if not checks.take(t)[2]:
-                break
-    wall = time.perf_counter() - t0
+
+    def sample(t):
+        return [t, lmp.extract_variable("ux"), lmp.extract_variable("uy"), lmp.extract_fix("sph", 0, 1, 5),
+                lmp.extract_fix("iface", 0, 1, 3)]
+
+    first = [sample(0.0)]
+    hist, steps, wall = checks.drive(a.tend, a.chunk, 0.02, sample)
     lmp.close()
-    h = np.array(hist)
+    h = np.array(first + hist)
     return {"dp": a.dp, "E": a.E, "nu": a.nu, "zeta": a.zeta, "ct": a.ct, "sub": a.sub,
             "ux_max": float(h[:, 1].max()), "t_ux_max": float(h[np.argmax(h[:, 1]), 0]),
             "uy_max": float(h[:, 2].max()), "t_uy_max": float(h[np.argmax(h[:, 2]), 0]),

@@ -19,7 +19,6 @@ fluid density within 3 % of rho0, total mass constant.
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
-from sphlsm.run import Checks, coupled_arguments, coupled_variables, instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, coupled_arguments, coupled_variables, metric, start, write_summary  # noqa: E402
 
 RHO0, RHOS, E, NU, G, W, H, T = 1000.0, 2700.0, 67.5e9, 0.3, 9.81, 1.0, 2.0, 0.05
 
@@ -43,27 +42,17 @@ def reference():
 
 
 def run(a, out=None):
-    lmp = instance(a.mode, extra=coupled_variables(a))
-    lmp.command(f"log {out / 'log.plate2d' if out else 'none'}")
-    lmp.file(str(HERE / "in.plate2d"))
-    lmp.command("thermo 2000")
-    lmp.command("run 0 post no")
-    checks, hist, below_max = Checks(lmp, RHO0), [], 0
-    t0, steps, next_check = time.perf_counter(), 0, 0.05
-    while lmp.get_thermo("time") < a.tend:
-        if not checks.advance(a.chunk):
-            break
-        steps += a.chunk
-        t = lmp.get_thermo("time")
-        hist.append([t, lmp.extract_variable("w"), lmp.extract_fix("sph", 0, 1, 0), lmp.extract_fix("sph", 0, 1, 4),
-                     lmp.extract_fix("sph", 0, 1, 5), lmp.extract_fix("iface", 0, 1, 3)])
-        if t >= next_check or t >= a.tend:
-            next_check += 0.05
-            x, types, go_on = checks.take(t)
-            below_max = max(below_max, int((x[types == 1, 1] < T).sum()))
-            if not go_on:
-                break
-    wall = time.perf_counter() - t0
+    lmp = start(a.mode, HERE / "in.plate2d", coupled_variables(a), out / "log.plate2d" if out else None)
+    checks, below_max = Checks(lmp, RHO0), [0]
+
+    def sample(t):
+        return [t, lmp.extract_variable("w"), lmp.extract_fix("sph", 0, 1, 0), lmp.extract_fix("sph", 0, 1, 4),
+                lmp.extract_fix("sph", 0, 1, 5), lmp.extract_fix("iface", 0, 1, 3)]
+
+    def fluid_below(x, types):
+        below_max[0] = max(below_max[0], int((x[types == 1, 1] < T).sum()))
+
+    hist, steps, wall = checks.drive(a.tend, a.chunk, 0.05, sample, fluid_below)
     lmp.close()
     h = np.array(hist)
     win = (h[:, 0] >= a.window[0]) & (h[:, 0] <= a.window[1])
@@ -73,7 +62,7 @@ def run(a, out=None):
             "w_min": float(h[win, 1].min()) if win.any() else nan, "w_max": float(h[win, 1].max()) if win.any() else nan,
             "w_thin": thin, "w_timoshenko": timo, "nsub_median": float(np.median(h[:, 4])),
             "dt_median": float(np.median(h[:, 2])), "dt_lsm_median": float(np.median(h[:, 3])),
-            "history": h.tolist(), "checks": checks.rows, "worst": dict(checks.worst, fluid_below=below_max),
+            "history": h.tolist(), "checks": checks.rows, "worst": dict(checks.worst, fluid_below=below_max[0]),
             "stable": checks.stable, "failure": checks.failure, "check_metrics": checks.metrics(), "steps": steps, "wall_s": wall,
             "particles": checks.natoms, "tend": float(h[-1, 0])}
 

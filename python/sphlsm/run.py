@@ -51,6 +51,7 @@ class Checks:
     def __init__(self, lmp, rho0=1000.0, fluid=1):
         _, types, _, m = gather(lmp)
         self.lmp, self.rho0, self.fluid = lmp, rho0, fluid
+        self.failure = None    # the LAMMPS error that ended the run, if one did
         self.natoms, self.mass0 = len(types), float(m.sum())
         self.rows = []
         self.worst = {"rho_dev": 0.0, "t_rho_dev": 0.0, "mass_dev": 0.0}
@@ -78,7 +79,28 @@ class Checks:
             self.failure = str(e).strip()
             return False
 
-    failure = None
+    def drive(self, tend, chunk, every, sample, check=None):
+        """Run to time tend in chunks of `chunk` steps: after each, append
+        sample(t) to the history; every `every` time units (and at the end) take
+        the checks, and call check(x, types) for the caller's own.  Stops early
+        when a check or LAMMPS fails.  Returns (history rows, steps, wall s)."""
+        import time
+        hist, steps, next_check = [], 0, every
+        t0 = time.perf_counter()
+        while self.lmp.get_thermo("time") < tend:
+            if not self.advance(chunk):
+                break
+            steps += chunk
+            t = self.lmp.get_thermo("time")
+            hist.append(sample(t))
+            if t >= next_check or t >= tend:
+                next_check += every
+                x, types, go_on = self.take(t)
+                if check:
+                    check(x, types)
+                if not go_on:
+                    break
+        return hist, steps, time.perf_counter() - t0
 
     @property
     def stable(self):
@@ -89,6 +111,17 @@ class Checks:
         return [metric(f"rho_dev{suffix}", w["rho_dev"], 0.0, w["rho_dev"], rho_tol),
                 metric(f"mass_dev{suffix}", w["mass_dev"], 0.0, w["mass_dev"], 1e-12),
                 metric(f"stable{suffix}", float(self.stable), 1.0, 0.0 if self.stable else 1.0, 0.0)]
+
+
+def start(mode, script, extra=(), log=None):
+    """A LAMMPS instance that has read `script` (with -var drive 1 among `extra`:
+    set up, not run) and run 0 steps, so that the lumped masses are set."""
+    lmp = instance(mode, extra=extra)
+    lmp.command(f"log {log or 'none'}")
+    lmp.file(str(script))
+    lmp.command("thermo 2000")
+    lmp.command("run 0 post no")
+    return lmp
 
 
 def coupled_arguments(ap, tend, dp, chunk):
