@@ -2,6 +2,7 @@
 Kokkos configuration per process, MPI ranks through mpirun), reports a JSON
 line, and the result goes to DIR/bench.json."""
 
+import argparse
 import json
 import os
 import platform
@@ -22,6 +23,22 @@ def run_variant(script, args, kk=False, ranks=1):
         if proc.returncode != 0:
             raise RuntimeError(f"{Path(script).name} variant failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
         return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def parser(doc, worker_value=False):
+    """The argument parser of a benchmark with the options every one has:
+    --quick, --out, and the worker's own (--worker, with a value if
+    worker_value, --kk, --logdir; set by run_variant)."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out")
+    if worker_value:
+        ap.add_argument("--worker", help=argparse.SUPPRESS)
+    else:
+        ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--logdir", help=argparse.SUPPRESS)
+    return ap
 
 
 def lammps_args(kk):

@@ -20,7 +20,6 @@ on 2 threads, each in its own process.  Metrics: steps/s coupled (ours)
 against uncoupled (peer), and the two fractions.
 """
 
-import argparse
 import json
 import statistics
 import sys
@@ -68,15 +67,10 @@ def worker(a):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = common.parser(__doc__)
     ap.add_argument("--warmup", type=float, default=0.3)
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--reps", type=int, default=5)
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out")
-    ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--logdir", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.quick:
         a.warmup, a.steps, a.reps = 0.1, 50, 1

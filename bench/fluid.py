@@ -19,7 +19,6 @@ Metrics (ratio = ours/peer, higher is better):
   scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k).
 """
 
-import argparse
 import json
 import os
 import re
@@ -91,15 +90,10 @@ def pairs_within(n, cut=3 * DP):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = common.parser(__doc__, worker_value=True)
     ap.add_argument("--n", type=int, default=46)
     ap.add_argument("--steps", type=int, default=100)
     ap.add_argument("--reps", type=int, default=3)
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out")
-    ap.add_argument("--worker", help=argparse.SUPPRESS)    # JSON list of tasks
-    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--logdir", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
         res = worker(json.loads(a.worker), a.reps, a.kk, a.logdir)

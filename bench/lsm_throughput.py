@@ -13,7 +13,6 @@ and the peer alternate inside it; medians of --reps runs are reported.
 Variants: plain 1 rank, plain 2 MPI ranks, /kk with 2 OpenMP threads.
 """
 
-import argparse
 import json
 import os
 import re
@@ -76,15 +75,10 @@ def variant(label, n, steps, reps, kk=False, ranks=1):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = common.parser(__doc__)
     ap.add_argument("--n", type=int, default=21)
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--reps", type=int, default=3)
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out")
-    ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--kk", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--logdir", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
         rates, nbonds = worker(a.n, a.steps, a.reps, a.kk, a.logdir)

@@ -77,16 +77,16 @@ def main():
             continue
         summaries.append(json.loads((out / "summary.json").read_text()))
     print(f"\n{'case':<12} {'metric':<28} {'value':>12} {'reference':>12} {'error':>8} {'tol':>6} {'pass':>5} {'wall (s)':>8}")
-    def num(x, fmt):
-        return format(x, fmt) if isinstance(x, (int, float)) else format("-", ">" + fmt.split(".")[0].rstrip("g%f"))
+    def cell(x, fmt, width, scale=1.0, unit=""):
+        """x formatted, or '-' for a value a metric does not have (a reported-only metric)."""
+        return format(scale * x, fmt) + unit if x is not None else "-".rjust(width)
 
     for s in summaries:
         for m in s["metrics"]:
-            err = num(100 * m["error"], "7.1f") + "%" if m["error"] is not None else num(None, "8")
-            tol = num(100 * m["tolerance"], "5.0f") + "%" if m["tolerance"] is not None else num(None, "6")
             ok = "-" if m["pass"] is None else ("yes" if m["pass"] else "NO")
-            print(f"{s['case']:<12} {m['name']:<28} {num(m['value'], '12.5g')} {num(m['reference'], '12.5g')} "
-                  f"{err} {tol} {ok:>5} {s['wall_s']:8.1f}")
+            print(f"{s['case']:<12} {m['name']:<28} {cell(m['value'], '12.5g', 12)} {cell(m['reference'], '12.5g', 12)} "
+                  f"{cell(m['error'], '7.1f', 8, 100, '%')} {cell(m['tolerance'], '5.0f', 6, 100, '%')} {ok:>5} "
+                  f"{s['wall_s']:8.1f}")
     print(f"\nsummaries under {results}")
     return 1 if failed else 0
 
