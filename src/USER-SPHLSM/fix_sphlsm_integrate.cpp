@@ -319,12 +319,17 @@ void FixSPHLSMIntegrate::sub_save()
   double **f = atom->f;
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++) fsave[3 * i + d] = f[i][d];
+  // atoms do not migrate within a fluid step: the sub-steps loop over this list only
+  const int *type = atom->type, *amask = atom->mask;
+  sublist.clear();
+  for (int i = 0; i < nlocal; i++)
+    if (phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) sublist.push_back(i);
 }
 
 void FixSPHLSMIntegrate::sub_split()
 {
   double **f = atom->f;
-  for (int i = 0; i < atom->nlocal; i++)
+  for (const int i : sublist)
     for (int d = 0; d < 3; d++) fslow[3 * i + d] = fsave[3 * i + d] - f[i][d];
 }
 
@@ -332,20 +337,16 @@ void FixSPHLSMIntegrate::sub_restart()
 {
   double **x = atom->x, **v = atom->v;
   double **v_n = atom->darray[iv_n], **dx = atom->darray[idx];
-  const int *type = atom->type, *amask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
+  for (const int i : sublist)
     for (int d = 0; d < 3; d++) phys::lsm_restart(x[i][d], v[i][d], dx[i][d], v_n[i][d]);
-  }
 }
 
 void FixSPHLSMIntegrate::sub_kick(double c)
 {
   double **v = atom->v, **f = atom->f;
   const double *rmass = atom->rmass, *mass = atom->mass;
-  const int *type = atom->type, *amask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
+  const int *type = atom->type;
+  for (const int i : sublist) {
     const double minv = 1.0 / (rmass ? rmass[i] : mass[type[i]]);
     for (int d = 0; d < 3; d++) phys::lsm_kick(v[i][d], fslow[3 * i + d], f[i][d], minv, c);
   }
@@ -355,11 +356,8 @@ void FixSPHLSMIntegrate::sub_kick(double c)
 void FixSPHLSMIntegrate::sub_drift(double ds, int track)
 {
   double **x = atom->x, **v = atom->v, **dx = atom->darray[idx];
-  const int *type = atom->type, *amask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) continue;
+  for (const int i : sublist)
     for (int d = 0; d < 3; d++) phys::lsm_drift(x[i][d], dx[i][d], v[i][d], ds, track);
-  }
 }
 
 void FixSPHLSMIntegrate::sub_restore()

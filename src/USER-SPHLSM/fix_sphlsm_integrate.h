@@ -61,7 +61,7 @@ class FixSPHLSMIntegrate : public Fix {
   void fast_forces();
   void update_nsub();
   double solid_limit();
-  virtual void sub_save();               // fsave = f (owned atoms)
+  virtual void sub_save();               // fsave = f (owned atoms); the list of sub-stepped atoms
   virtual void sub_split();              // fslow = fsave - f (sub-cycled atoms)
   virtual void sub_restart();            // x = x - dx, v = v^n (corrector: back to step n)
   virtual void sub_kick(double c);       // v += c (fslow + f)/m
@@ -69,6 +69,7 @@ class FixSPHLSMIntegrate : public Fix {
   virtual void sub_restore();            // f = fsave
   virtual void zero_forces();            // f = 0 on owned (and ghost, with newton_bond) atoms
   std::vector<double> fsave, fslow;
+  std::vector<int> sublist;              // owned atoms that take the sub-steps (phys::lsm_substepped)
   virtual void compute_dt();
   virtual void compute_dt_fluid(double &dt_force, double &dt_acoustic);
   void combine_dt(double dt_force, double dt_acoustic);

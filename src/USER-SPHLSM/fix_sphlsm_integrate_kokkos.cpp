@@ -115,17 +115,34 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::corrector
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_save()
 {
-  atomKK->sync(execution_space, F_MASK);
+  atomKK->sync(execution_space, F_MASK | TYPE_MASK | MASK_MASK);
   const int nlocal = atom->nlocal;
   if ((int) d_fsave.extent(0) < nlocal) {
     d_fsave = Kokkos::View<double *[3], DeviceType>("sphlsm/integrate:fsave", nlocal);
     d_fslow = Kokkos::View<double *[3], DeviceType>("sphlsm/integrate:fslow", nlocal);
+    d_sublist = Kokkos::View<int *, DeviceType>("sphlsm/integrate:sublist", nlocal);
   }
   auto f = atomKK->k_f.view<DeviceType>();
   auto fs = d_fsave;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
     for (int d = 0; d < 3; d++) fs(i, d) = f(i, d);
   });
+  // atoms do not migrate within a fluid step: the sub-steps loop over this list only
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto props = kpair->d_props;
+  auto list = d_sublist;
+  const int bit = groupbit, sbit = solidbit;
+  int n = 0;
+  Kokkos::parallel_scan(
+      Kokkos::RangePolicy<DeviceType>(0, nlocal),
+      KOKKOS_LAMBDA(const int i, int &k, const bool final) {
+        if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+        if (final) list(k) = i;
+        k++;
+      },
+      n);
+  nsublist = n;
 }
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_split()
@@ -134,7 +151,9 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_split
   auto f = atomKK->k_f.view<DeviceType>();
   auto fs = d_fsave;
   auto fl = d_fslow;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
+  auto list = d_sublist;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
+    const int i = list(ii);
     for (int d = 0; d < 3; d++) fl(i, d) = fs(i, d) - f(i, d);
   });
 }
@@ -163,17 +182,14 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::zero_forc
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_restart()
 {
-  atomKK->sync(execution_space, X_MASK | V_MASK | TYPE_MASK | MASK_MASK | DARRAY_MASK);
+  atomKK->sync(execution_space, X_MASK | V_MASK | DARRAY_MASK);
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
-  auto type = atomKK->k_type.view<DeviceType>();
-  auto mask = atomKK->k_mask.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
-  auto props = kpair->d_props;
-  const int bit = groupbit, sbit = solidbit;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+  auto list = d_sublist;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
+    const int i = list(ii);
     for (int d = 0; d < 3; d++) phys::lsm_restart(x(i, d), v(i, d), double(dx(i, d)), double(v_n(i, d)));
   });
   atomKK->modified(execution_space, X_MASK | V_MASK);
@@ -181,18 +197,17 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_resta
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(double c)
 {
-  atomKK->sync(execution_space, V_MASK | F_MASK | TYPE_MASK | MASK_MASK | RMASS_MASK);
+  atomKK->sync(execution_space, V_MASK | F_MASK | TYPE_MASK | RMASS_MASK);
   auto v = atomKK->k_v.view<DeviceType>();
   auto f = atomKK->k_f.view<DeviceType>();
   auto type = atomKK->k_type.view<DeviceType>();
-  auto mask = atomKK->k_mask.view<DeviceType>();
   auto rmass = atomKK->k_rmass.view<DeviceType>();
   auto mass = atomKK->k_mass.view<DeviceType>();
-  auto props = kpair->d_props;
   auto fl = d_fslow;
-  const int bit = groupbit, sbit = solidbit, rmass_flag = atom->rmass_flag;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+  auto list = d_sublist;
+  const int rmass_flag = atom->rmass_flag;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
+    const int i = list(ii);
     const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
     for (int d = 0; d < 3; d++) phys::lsm_kick(v(i, d), fl(i, d), double(f(i, d)), minv, c);
   });
@@ -201,16 +216,13 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_drift(double ds, int track)
 {
-  atomKK->sync(execution_space, X_MASK | V_MASK | TYPE_MASK | MASK_MASK | DARRAY_MASK);
+  atomKK->sync(execution_space, X_MASK | V_MASK | DARRAY_MASK);
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
-  auto type = atomKK->k_type.view<DeviceType>();
-  auto mask = atomKK->k_mask.view<DeviceType>();
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
-  auto props = kpair->d_props;
-  const int bit = groupbit, sbit = solidbit;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!phys::lsm_substepped(mask(i), bit, sbit, props(type(i)).role == phys::ROLE_BOUNDARY)) return;
+  auto list = d_sublist;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
+    const int i = list(ii);
     for (int d = 0; d < 3; d++) phys::lsm_drift(x(i, d), dx(i, d), double(v(i, d)), ds, track);
   });
   atomKK->modified(execution_space, X_MASK | (track ? DARRAY_MASK : 0));

@@ -46,6 +46,8 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void sub_restore() override;
   void zero_forces() override;
   Kokkos::View<double *[3], DeviceType> d_fsave, d_fslow;
+  Kokkos::View<int *, DeviceType> d_sublist;    // owned atoms that take the sub-steps, nsublist of them
+  int nsublist = 0;
 };
 
 }    // namespace LAMMPS_NS
