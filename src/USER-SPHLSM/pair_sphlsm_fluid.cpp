@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), mass_scale(nullptr), sph_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
+    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
   comm_forward = 1;
@@ -54,7 +54,7 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(c0);
     memory->destroy(gamma);
     memory->destroy(mass_scale);
-    memory->destroy(sph_mass);
+    memory->destroy(fixed_mass);
     memory->destroy(roles);
   }
   memory->destroy(drho);
@@ -134,7 +134,7 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
     if (roles[itype] == phys::ROLE_NONE) continue;
     const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i],
                                            phys::sph_mass(rmass ? rmass[i] : mass[itype], mass_scale[itype],
-                                                          sph_mass[itype]),
+                                                          fixed_mass[itype]),
                                            v[i][0], v[i][1], v[i][2]};
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
@@ -148,7 +148,7 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
       if (rsq >= cutsq[itype][jtype]) continue;
       const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j],
                                              phys::sph_mass(rmass ? rmass[j] : mass[jtype], mass_scale[jtype],
-                                                            sph_mass[jtype]),
+                                                            fixed_mass[jtype]),
                                              v[j][0], v[j][1], v[j][2]};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(
           params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(roles[itype], roles[jtype]));
@@ -265,12 +265,12 @@ void PairSPHLSMFluid::allocate()
   memory->create(c0, n, "pair:c0");
   memory->create(gamma, n, "pair:gamma");
   memory->create(mass_scale, n, "pair:mass_scale");
-  memory->create(sph_mass, n, "pair:sph_mass");
+  memory->create(fixed_mass, n, "pair:fixed_mass");
   memory->create(roles, n, "pair:roles");
   for (int i = 0; i < n; i++) {
     roles[i] = phys::ROLE_NONE;
     mass_scale[i] = 1.0;
-    sph_mass[i] = 0.0;
+    fixed_mass[i] = 0.0;
     rho0[i] = c0[i] = 0.0;
     gamma[i] = 7.0;
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
@@ -345,7 +345,7 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         gamma[i] = gamma_one;
         roles[i] = role_one;
         mass_scale[i] = scale_one;
-        sph_mass[i] = rho0_one * volume_one;
+        fixed_mass[i] = rho0_one * volume_one;
       }
       setflag[i][j] = 1;
       count++;
@@ -386,7 +386,7 @@ void PairSPHLSMFluid::write_restart(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++) {
     fwrite(&roles[i], sizeof(int), 1, fp);
     fwrite(&mass_scale[i], sizeof(double), 1, fp);
-    fwrite(&sph_mass[i], sizeof(double), 1, fp);
+    fwrite(&fixed_mass[i], sizeof(double), 1, fp);
     fwrite(&rho0[i], sizeof(double), 1, fp);
     fwrite(&c0[i], sizeof(double), 1, fp);
     fwrite(&gamma[i], sizeof(double), 1, fp);
@@ -405,14 +405,14 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
     if (me == 0) {
       utils::sfread(FLERR, &roles[i], sizeof(int), 1, fp, nullptr, error);
       utils::sfread(FLERR, &mass_scale[i], sizeof(double), 1, fp, nullptr, error);
-      utils::sfread(FLERR, &sph_mass[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &fixed_mass[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &rho0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
     }
     MPI_Bcast(&roles[i], 1, MPI_INT, 0, world);
     MPI_Bcast(&mass_scale[i], 1, MPI_DOUBLE, 0, world);
-    MPI_Bcast(&sph_mass[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&fixed_mass[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&rho0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
@@ -445,7 +445,7 @@ std::string PairSPHLSMFluid::type_coeffs(int i) const
   std::string extra;
   if (roles[i] == phys::ROLE_BOUNDARY) extra = " boundary";
   if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0) extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
-  if (sph_mass[i] > 0.0) extra += fmt::format(" volume {:.15g}", sph_mass[i] / rho0[i]);
+  if (fixed_mass[i] > 0.0) extra += fmt::format(" volume {:.15g}", fixed_mass[i] / rho0[i]);
   return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
 }
 

@@ -64,7 +64,7 @@ class PairSPHLSMFluid : public Pair {
   SPHLSM_NS::phys::FluidParams<double> params;
   double *rho0, *c0, *gamma;     // per type
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
-  double *sph_mass;              // per type: a fixed SPH mass rho0 V (pair_coeff ... volume V), 0: none
+  double *fixed_mass;            // per type: a fixed SPH mass rho0 V (pair_coeff ... volume V), 0: none
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int irho;                      // index of d_rho
   int nmax;

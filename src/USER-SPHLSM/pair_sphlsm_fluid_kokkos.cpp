@@ -96,7 +96,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::init_one(i
     const int n = atom->ntypes + 1;
     d_props = Kokkos::View<TypeProps *, DeviceType>("sphlsm/fluid:props", n);
     auto h_props = Kokkos::create_mirror_view(d_props);
-    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], sph_mass[t], roles[t]};
+    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], fixed_mass[t], roles[t]};
     Kokkos::deep_copy(d_props, h_props);
   }
   return cut;
@@ -203,7 +203,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
   if (pi.role != phys::ROLE_NONE) {
     const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_prho2(i), d_soundspeed(i),
                                            phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(itype)),
-                                                          pi.mass_scale, pi.sph_mass),
+                                                          pi.mass_scale, pi.fixed_mass),
                                            v(i, 0), v(i, 1), v(i, 2)};
     const int jnum = d_numneigh(i);
     for (int jj = 0; jj < jnum; jj++) {
@@ -216,7 +216,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
       if (rsq >= cutsq_kk) continue;
       const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_prho2(j), d_soundspeed(j),
                                              phys::sph_mass(rmass_flag ? double(rmass(j)) : double(mass(jtype)),
-                                                            pj.mass_scale, pj.sph_mass),
+                                                            pj.mass_scale, pj.fixed_mass),
                                              v(j, 0), v(j, 1), v(j, 2)};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(
           params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(pi.role, pj.role));
