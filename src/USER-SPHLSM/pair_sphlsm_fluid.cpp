@@ -32,7 +32,8 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
+    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr),
+    comm_phase(0)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
   comm_forward = 1;
@@ -297,7 +298,8 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
   int role_one = phys::ROLE_FLUID;
   bool boundary = false, solid = false;
   if (props) {
-    if (narg < 4) error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]");
+    if (narg < 4)
+      error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
     if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
@@ -444,7 +446,8 @@ std::string PairSPHLSMFluid::type_coeffs(int i) const
 {
   std::string extra;
   if (roles[i] == phys::ROLE_BOUNDARY) extra = " boundary";
-  if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0) extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
+  if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0)
+    extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
   if (fixed_mass[i] > 0.0) extra += fmt::format(" volume {:.15g}", fixed_mass[i] / rho0[i]);
   return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
 }
