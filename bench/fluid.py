@@ -123,9 +123,11 @@ def main():
              ["artificial", nc, False, "viscosity artificial 0.01", "xsph 0", steps],
              ["delta", nc, False, "viscosity none delta 0.1", "xsph 0", steps],
              ["xsph", nc, False, "viscosity none", "xsph 0.5", steps],
-             ["cubic", nc, False, "viscosity none kernel cubic", "xsph 0", steps]]
+             ["cubic", nc, False, "viscosity none kernel cubic", "xsph 0", steps],
+             # no walls in the block: what the fluid pays for the fluid-wall test of every pair
+             ["repulsion", nc, False, "viscosity none repulsion 30 0.01", "xsph 0", steps]]
     cost = variant(terms, a.reps)
-    for term in ("laminar", "artificial", "delta", "xsph", "cubic"):
+    for term in ("laminar", "artificial", "delta", "xsph", "cubic", "repulsion"):
         metrics.append({"name": f"cost_{term}", "ours": 1.0 / cost[term], "peer": 1.0 / cost["base"],
                         "unit": "steps/s (term on / off)"})
 

@@ -124,6 +124,11 @@ def test_modes_agree(mode, box_plain):
     (("comm_modify vel yes", "comm_modify vel no"), "requires 'comm_modify vel yes'"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 volume 1e-6"), "volume is for solid types: give 'solid rho_s'"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 solid 2000 volume 0"), "volume must be > 0"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 repulsion -1 0.01"),
+     "repulsion strength D must be >= 0 (m^2/s^2, about 5 g H), got -1"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 repulsion 30 0.03"),
+     "repulsion range r0 must be > 0 and at most the kernel support 2h = 0.024"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 repulsion 30"), "Expected floating point parameter instead of 'viscosity'"),
 ])
 def test_bad_input(change, message):
     cmds, _ = two_particles("laminar 1e-3")
@@ -162,3 +167,26 @@ def test_boundary_with_solid_mass(mode, volume):
     assert [res.variables[k] for k in ("f0x", "f0y", "f0z")] == pytest.approx(f, rel=1e-10)
     assert res.variables["x2"] == 0.006                         # a boundary particle: not moved
     assert res.variables["rho2"] != rb and abs(res.variables["rho2"] / rb - 1) < 1e-3   # continuity, one step
+
+
+@pytest.mark.parametrize("wall", [True, False])
+def test_wall_repulsion(mode, wall):
+    """'repulsion D r0' (Monaghan 1994) adds mu D ((r0/r)^12 - (r0/r)^4)/r^2 r_ab,
+    mu = 2 m_a m_b/(m_a + m_b), to a fluid-wall pair closer than r0, and
+    nothing to a fluid-fluid pair: the force with it minus the force without."""
+    D, r0 = 30.0, 0.01
+    forces = []
+    for extra in ("", f"repulsion {D} {r0}"):
+        cmds, h = two_particles("laminar 1e-3", extra)
+        cmds = [c.replace("create_box 1 box", "create_box 2 box").replace("mass 1 0.001", "mass * 0.001")
+                for c in cmds[:-1] if not c.startswith("pair_coeff")]
+        cmds += ["set atom 2 type 2", "mass 2 0.003", f"pair_coeff 1 1 {RHO0} {C0}",
+                 f"pair_coeff 2 2 {RHO0} {C0}" + (" boundary" if wall else ""), "run 0"]
+        forces.append(harness.run(mode, cmds, atoms=["f"]).check()["f"])
+    d = -np.array([0.006, 0.004, -0.003])                 # x_a - x_b
+    rsq = d @ d
+    s4 = (r0 * r0 / rsq) ** 2
+    rep = 2 * 0.001 * 0.003 / 0.004 * D * (s4 ** 3 - s4) / rsq * d if wall else np.zeros(3)
+    assert np.linalg.norm(rep) > (50 if wall else -1)    # a strong push at r = 0.78 r0 (96 N)
+    assert forces[1][0] - forces[0][0] == pytest.approx(rep, rel=1e-9, abs=1e-12)
+    assert forces[1][1] - forces[0][1] == pytest.approx(-rep, rel=1e-9, abs=1e-12)

@@ -35,7 +35,8 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr),
     comm_phase(0)
 {
-  params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0};
+  params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
+            0, 0.0, 0.0};
   comm_forward = 1;
   comm_reverse = 5;
   restartinfo = 1;
@@ -97,8 +98,9 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   comm->forward_comm(this);
   eos_all(nall);
 
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on) {
-    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value, decltype(xsph_on)::value>();
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on, auto repel) {
+    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value, decltype(xsph_on)::value,
+                  decltype(repel)::value>();
   });
 
   if (force->newton_pair) {
@@ -109,10 +111,10 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
 }
 
 /* ----------------------------------------------------------------------
-   the pair loop of one compiled variant (kernel, viscosity, diffusion)
+   the pair loop of one compiled variant (kernel, viscosity, diffusion, XSPH, repulsion)
 ------------------------------------------------------------------------- */
 
-template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::compute_pairs()
+template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void PairSPHLSMFluid::compute_pairs()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -151,8 +153,9 @@ template <int KERNEL, int VISC, int DIFF, int XSPH> void PairSPHLSMFluid::comput
                                              phys::sph_mass(rmass ? rmass[j] : mass[jtype], mass_scale[jtype],
                                                             fixed_mass[jtype]),
                                              v[j][0], v[j][1], v[j][2]};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(
-          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(roles[itype], roles[jtype]));
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
+          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(roles[itype], roles[jtype]),
+          phys::sph_repels(roles[itype], roles[jtype]));
 
       f[i][0] += out.fx;
       f[i][1] += out.fy;
@@ -204,6 +207,7 @@ void PairSPHLSMFluid::eos_all(int nall)
 
 /* ----------------------------------------------------------------------
    pair_style sphlsm/fluid h [kernel K] [viscosity laminar nu | artificial alpha | none] [delta d]
+                           [repulsion D r0]
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::settings(int narg, char **arg)
@@ -215,6 +219,8 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.viscosity = phys::VISC_LAMINAR;
   params.nu0 = 1.0e-6;
   params.diffusion = phys::DIFF_NONE;
+  params.repulsion = 0;
+  params.rep_d = params.rep_r0sq = 0.0;
   int iarg = 1;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "kernel") == 0) {
@@ -248,6 +254,19 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       if (params.delta < 0.0) error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid delta must be >= 0, got {}", params.delta);
       params.diffusion = params.delta > 0.0 ? phys::DIFF_MOLTENI : phys::DIFF_NONE;
       iarg += 2;
+    } else if (strcmp(arg[iarg], "repulsion") == 0) {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid repulsion", error);
+      params.rep_d = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      const double r0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (params.rep_d < 0.0)
+        error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid repulsion strength D must be >= 0 (m^2/s^2, about 5 g H), "
+                   "got {}", params.rep_d);
+      if (r0 <= 0.0 || r0 > 2.0 * params.h)
+        error->all(FLERR, iarg + 2, "Pair style sphlsm/fluid repulsion range r0 must be > 0 and at most the kernel "
+                   "support 2h = {} (the particle spacing is usual), got {}", 2.0 * params.h, r0);
+      params.rep_r0sq = r0 * r0;
+      params.repulsion = params.rep_d > 0.0 ? 1 : 0;
+      iarg += 3;
     } else
       error->all(FLERR, iarg, "Unknown pair_style sphlsm/fluid keyword {}", arg[iarg]);
   }

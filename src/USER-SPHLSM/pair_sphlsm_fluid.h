@@ -75,7 +75,7 @@ class PairSPHLSMFluid : public Pair {
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
-  template <int KERNEL, int VISC, int DIFF, int XSPH> void compute_pairs();
+  template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void compute_pairs();
 };
 
 }    // namespace LAMMPS_NS

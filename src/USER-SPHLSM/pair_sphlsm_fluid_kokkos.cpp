@@ -146,13 +146,15 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   copymode = 1;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
   EV_FLOAT ev;
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on) {
+  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on, auto repel) {
     constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
-    constexpr int X = decltype(xsph_on)::value;
+    constexpr int X = decltype(xsph_on)::value, R = decltype(repel)::value;
     if (evflag)
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D, X>>(0, inum), *this, ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D, X, R>>(0, inum), *this,
+                              ev);
     else
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D, X>>(0, inum), *this, ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D, X, R>>(0, inum), *this,
+                              ev);
   });
   copymode = 0;
 
@@ -192,9 +194,9 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH>
+template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
-    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH>, const int &ii, EV_FLOAT &ev) const
+    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH, REPEL>, const int &ii, EV_FLOAT &ev) const
 {
   const int i = d_ilist(ii);
   const int itype = type(i);
@@ -218,8 +220,8 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
                                              phys::sph_mass(rmass_flag ? double(rmass(j)) : double(mass(jtype)),
                                                             pj.mass_scale, pj.fixed_mass),
                                              v(j, 0), v(j, 1), v(j, 2)};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH>(
-          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(pi.role, pj.role));
+      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
+          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(pi.role, pj.role), phys::sph_repels(pi.role, pj.role));
       fx += out.fx;
       fy += out.fy;
       fz += out.fz;

@@ -21,7 +21,7 @@ PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
 namespace LAMMPS_NS {
 
 struct TagSPHLSMFluidEOS {};
-template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH> struct TagSPHLSMFluidForce {};
+template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> struct TagSPHLSMFluidForce {};
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
 
@@ -56,8 +56,9 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   void unpack_forward_comm(int, int, double *) override;
 
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
-  template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH>, const int &, EV_FLOAT &) const;
+  template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH, REPEL>, const int &,
+                                         EV_FLOAT &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 

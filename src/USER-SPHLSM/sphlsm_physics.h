@@ -347,14 +347,38 @@ namespace phys {
     return true;
   }
 
-  /// Which interacting pairs take delta-SPH density diffusion: none with an
-  /// SPH-LSM particle.  Its density is the pressure with which a body holds
-  /// the fluid (or a wall) off, as a boundary particle's is; diffused, the
-  /// contact pressure under a body resting on the floor leaks away and the
-  /// body sinks into the wall (examples/boxdrop, rho_s = 1500).
+  /// Which interacting pairs take delta-SPH density diffusion: all but an
+  /// SPH-LSM particle and a boundary particle.  There the two densities are
+  /// the contact pressure with which a body rests on a wall; diffused, it
+  /// leaks away and the body sinks into the wall (examples/boxdrop, rho_s =
+  /// 1500, 1.1 cm in 1.4 s).  Between fluid and SPH-LSM particles it acts as
+  /// between fluid particles: without it, the density noise in the wake of
+  /// that sinking box reached 9.7 % (4.5 % with it).
   SPHLSM_INLINE bool sph_diffuses(int role_a, int role_b)
   {
-    return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
+    return !((role_a == ROLE_SOLID && role_b == ROLE_BOUNDARY) || (role_a == ROLE_BOUNDARY && role_b == ROLE_SOLID));
+  }
+
+  /// Which pairs take the optional wall repulsion: a fluid and a boundary particle.
+  SPHLSM_INLINE bool sph_repels(int role_a, int role_b)
+  {
+    return (role_a == ROLE_FLUID && role_b == ROLE_BOUNDARY) || (role_a == ROLE_BOUNDARY && role_b == ROLE_FLUID);
+  }
+
+  /// Monaghan's (1994) repulsive boundary force, here beside the dynamic
+  /// boundary's pressure: the force on a is c (x_a - x_b) with
+  ///   c = mu D ((r0/r)^12 - (r0/r)^4) / r^2  for r < r0, else 0,
+  /// mu = 2 m_a m_b/(m_a + m_b) (m for equal masses: then D is the strength
+  /// per unit mass of Monaghan's paper, m^2/s^2, about 5 g H or the square of
+  /// the largest speed).  Zero at r0 and continuous there; only the 1/r^12
+  /// part matters at contact, so a particle cannot be pressed between wall
+  /// particles (DBC alone lets it in: the pressure sum of a regular wall
+  /// lattice has no minimum at its surface).
+  template <class T> SPHLSM_INLINE T sph_repulsion(T rsq, T d, T r0sq, T ma, T mb)
+  {
+    if (rsq >= r0sq) return T(0);
+    const T s2 = r0sq / rsq, s4 = s2 * s2;
+    return T(2) * ma * mb / (ma + mb) * d * (s4 * s4 * s4 - s4) / rsq;
   }
 
   /// The mass a particle has in SPH sums: `fixed` (rho0 times the volume it
@@ -376,6 +400,8 @@ namespace phys {
     T delta;        ///< delta-SPH coefficient (Molteni & Colagrossi)
     T eta2;         ///< 0.01 h^2, keeps 1/r^2 finite
     T hinv, norm;   ///< 1/h and the kernel's alpha_D
+    int repulsion;  ///< 1: wall repulsion between fluid and boundary particles (sph_repulsion)
+    T rep_d, rep_r0sq;  ///< its strength D (m^2/s^2) and range r0^2
   };
 
   /// A particle as the pair sees it; prho2 = P/rho^2, computed once per particle.
@@ -401,12 +427,14 @@ namespace phys {
   /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a)
   ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del.
   /// Forces are equal and opposite; mass and momentum are conserved.
-  /// KERNEL, VISC and DIFF are compile-time copies of prm.kernel, prm.viscosity
-  /// and prm.diffusion: a term a scene does not use is not in its loop.
-  template <class T, int KERNEL, int VISC, int DIFF, int XSPH>
+  /// With REPEL, pairs that `repel` (sph_repels) add the wall repulsion, sph_repulsion.
+  /// KERNEL, VISC, DIFF, XSPH and REPEL are compile-time copies of prm.kernel,
+  /// prm.viscosity, prm.diffusion, prm.xsph and prm.repulsion: a term a scene
+  /// does not use is not in its loop.
+  template <class T, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL = 0>
   SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
                                                const FluidParticle<T> &b, T delx, T dely, T delz, T rsq,
-                                               bool diffuse = true)
+                                               bool diffuse = true, bool repel = false)
   {
     const T r = sqrt(rsq);
     const auto k = sph_kernel_q<T, KERNEL>(r * prm.hinv, prm.norm, prm.hinv);
@@ -421,9 +449,11 @@ namespace phys {
     T coef = -mm * (a.prho2 + b.prho2);
     const T mu = prm.h * vr * inv_r2;
     if (VISC == VISC_ARTIFICIAL && vr < T(0)) coef += mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
-    out.fx = coef * k.fac * delx;
-    out.fy = coef * k.fac * dely;
-    out.fz = coef * k.fac * delz;
+    T cdel = coef * k.fac;    // the force is cdel (x_a - x_b)
+    if (REPEL && repel) cdel += sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass);
+    out.fx = cdel * delx;
+    out.fy = cdel * dely;
+    out.fz = cdel * delz;
     if (VISC == VISC_LAMINAR) {
       const T lam = mm * T(4) * prm.nu0 * rdw * inv_rhosum * inv_r2;
       out.fx += lam * dvx;
@@ -451,15 +481,19 @@ namespace phys {
     static constexpr int value = V;
   };
 
-  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>, IntC<XSPH>) for the variant
-  /// prm selects: the one switch between run-time settings and compiled variants.
+  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>, IntC<XSPH>, IntC<REPEL>) for
+  /// the variant prm selects: the one switch between run-time settings and compiled variants.
   template <class T, class F> inline void sph_dispatch(const FluidParams<T> &prm, F &&f)
   {
     auto visc_diff = [&](auto kernel) {
       auto diff = [&](auto visc) {
         auto xsph = [&](auto d) {
-          if (prm.xsph) f(kernel, visc, d, IntC<1>());
-          else f(kernel, visc, d, IntC<0>());
+          auto repel = [&](auto x) {
+            if (prm.repulsion) f(kernel, visc, d, x, IntC<1>());
+            else f(kernel, visc, d, x, IntC<0>());
+          };
+          if (prm.xsph) repel(IntC<1>());
+          else repel(IntC<0>());
         };
         if (prm.diffusion == DIFF_MOLTENI) xsph(IntC<DIFF_MOLTENI>());
         else xsph(IntC<DIFF_NONE>());

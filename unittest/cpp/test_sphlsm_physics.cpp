@@ -211,13 +211,14 @@ int main()
   // the interaction matrix of the roles (seed III-D, DualSPHysics' DBC)
   {
     const int want[4][4] = {{0, 0, 0, 0}, {0, 1, 1, 1}, {0, 1, 0, 1}, {0, 1, 1, 0}};    // none fluid boundary solid
+    const int diffuse[4][4] = {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 0}, {1, 1, 0, 1}};  // not solid-boundary
     for (int a = 0; a < 4; a++)
       for (int b = 0; b < 4; b++) {
         char name[64];
         std::snprintf(name, sizeof(name), "sph_interacts %d %d", a, b);
         close(name, sph_interacts(a, b) ? 1.0 : 0.0, want[a][b], 0.0);
         std::snprintf(name, sizeof(name), "sph_diffuses %d %d", a, b);
-        close(name, sph_diffuses(a, b) ? 1.0 : 0.0, (a == ROLE_SOLID || b == ROLE_SOLID) ? 0.0 : 1.0, 0.0);
+        close(name, sph_diffuses(a, b) ? 1.0 : 0.0, diffuse[a][b], 0.0);
       }
   }
 
@@ -231,7 +232,7 @@ int main()
   // fluid pair: equal and opposite forces, continuity symmetric, every variant
   {
     FluidParams<double> prm = {KERNEL_WENDLAND, 3, VISC_LAMINAR, DIFF_MOLTENI, 1, 0.012, 1e-3, 0.1, 0.1,
-                               0.01 * 0.012 * 0.012, 1.0 / 0.012, 0.0};
+                               0.01 * 0.012 * 0.012, 1.0 / 0.012, 0.0, 0, 30.0, 0.01 * 0.01};
     const FluidParticle<double> a = {1010.0, tait_pressure(1010.0, 1000.0, 20.0, 7.0) / (1010.0 * 1010.0), 20.0,
                                      0.001, 0.3, -0.1, 0.2};
     const FluidParticle<double> b = {995.0, tait_pressure(995.0, 1000.0, 20.0, 7.0) / (995.0 * 995.0), 20.0,
@@ -240,19 +241,30 @@ int main()
     for (int kernel = 0; kernel < 2; kernel++)
       for (int visc = 0; visc < 3; visc++)
         for (int diff = 0; diff < 2; diff++)
-          for (int xsph = 0; xsph < 2; xsph++) {
+          for (int xsph = 0; xsph < 2; xsph++)
+          for (int rep = 0; rep < 2; rep++) {
             prm.kernel = kernel;
             prm.viscosity = visc;
             prm.diffusion = diff;
             prm.xsph = xsph;
+            prm.repulsion = rep;
             prm.norm = sph_kernel_norm(kernel, 3, prm.h);
-            sph_dispatch(prm, [&](auto k, auto v, auto d, auto x) {
+            sph_dispatch(prm, [&](auto k, auto v, auto d, auto x, auto r) {
               constexpr int K = decltype(k)::value, V = decltype(v)::value, D = decltype(d)::value;
-              constexpr int X = decltype(x)::value;
-              close("dispatch picks the variant", K * 1000 + V * 100 + D * 10 + X,
-                    kernel * 1000 + visc * 100 + diff * 10 + xsph, 0.0);
-              const auto ab = sph_fluid_pair<double, K, V, D, X>(prm, a, b, 0.006, 0.004, -0.003, 0.000061);
-              const auto ba = sph_fluid_pair<double, K, V, D, X>(prm, b, a, -0.006, -0.004, 0.003, 0.000061);
+              constexpr int X = decltype(x)::value, R = decltype(r)::value;
+              close("dispatch picks the variant", K * 10000 + V * 1000 + D * 100 + X * 10 + R,
+                    kernel * 10000 + visc * 1000 + diff * 100 + xsph * 10 + rep, 0.0);
+              const auto ab = sph_fluid_pair<double, K, V, D, X, R>(prm, a, b, 0.006, 0.004, -0.003, 0.000061);
+              const auto ba = sph_fluid_pair<double, K, V, D, X, R>(prm, b, a, -0.006, -0.004, 0.003, 0.000061);
+              // a repelling pair (fluid and wall) gains the repulsion exactly, equal and opposite
+              const auto rab = sph_fluid_pair<double, K, V, D, X, R>(prm, a, b, 0.006, 0.004, -0.003, 0.000061,
+                                                                      true, true);
+              const auto rba = sph_fluid_pair<double, K, V, D, X, R>(prm, b, a, -0.006, -0.004, 0.003, 0.000061,
+                                                                      true, true);
+              const double crep = R ? sph_repulsion(0.000061, prm.rep_d, prm.rep_r0sq, a.mass, b.mass) : 0.0;
+              close("repulsion added", rab.fx - ab.fx, crep * 0.006, 1e-10);
+              close("repulsion antisymmetric", rab.fz, -rba.fz, 1e-13);
+              close("repulsion off: nothing", R ? 0.0 : rab.fy - ab.fy, 0.0, 0.0);
               close("pair fx antisymmetric", ab.fx, -ba.fx, 1e-13);
               close("pair fz antisymmetric", ab.fz, -ba.fz, 1e-13);
               close("pair drho symmetric", ab.drho_a, ba.drho_b, 1e-13);
@@ -266,8 +278,19 @@ int main()
               variants++;
             });
           }
-    close("24 variants", variants, 24.0, 0.0);
+    close("48 variants", variants, 48.0, 0.0);
   }
+
+  // Monaghan's (1994) repulsion: mu D ((r0/r)^12 - (r0/r)^4)/r^2, zero from r0 on
+  close("repulsion at r0/2", sph_repulsion(0.25e-4, 30.0, 1e-4, 0.002, 0.002), 0.002 * 30.0 * (4096.0 - 16.0) / 0.25e-4,
+        1e-12);
+  close("repulsion, unequal masses", sph_repulsion(0.25e-4, 30.0, 1e-4, 0.001, 0.003),
+        2 * 0.003 * 0.001 / 0.004 * 30.0 * 4080.0 / 0.25e-4, 1e-12);
+  close("repulsion zero at r0", sph_repulsion(1e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
+  close("repulsion zero beyond r0", sph_repulsion(2e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
+  close("repulsion pairs", (sph_repels(ROLE_FLUID, ROLE_BOUNDARY) && sph_repels(ROLE_BOUNDARY, ROLE_FLUID) &&
+                            !sph_repels(ROLE_FLUID, ROLE_FLUID) && !sph_repels(ROLE_FLUID, ROLE_SOLID) &&
+                            !sph_repels(ROLE_SOLID, ROLE_BOUNDARY)) ? 1.0 : 0.0, 1.0, 0.0);
 
   // symplectic density corrector: exact for drho = 0, second order otherwise
   close("density corrector at rest", sph_density_corrector(1000.0, 0.0, 1000.0, 1e-3), 1000.0, 0.0);
