@@ -347,16 +347,17 @@ namespace phys {
     return true;
   }
 
-  /// Which interacting pairs take delta-SPH density diffusion: all but an
-  /// SPH-LSM particle and a boundary particle.  There the two densities are
-  /// the contact pressure with which a body rests on a wall; diffused, it
-  /// leaks away and the body sinks into the wall (examples/boxdrop, rho_s =
-  /// 1500, 1.1 cm in 1.4 s).  Between fluid and SPH-LSM particles it acts as
-  /// between fluid particles: without it, the density noise in the wake of
-  /// that sinking box reached 9.7 % (4.5 % with it).
+  /// Which interacting pairs take delta-SPH density diffusion: none with an
+  /// SPH-LSM particle (as DualSPHysics applies it between fluid particles, not
+  /// with floating bodies).  Its density is the pressure with which a body holds
+  /// the fluid or a wall off.  Diffused across a body and a wall, the contact
+  /// pressure under a body resting on the floor leaks away and the body sinks
+  /// into the wall (examples/boxdrop, rho_s = 1500: 1.1 cm in 1.4 s); diffused
+  /// across the body and the fluid, the water film under that box was drawn
+  /// into it (17 fluid particles inside after 4 s).
   SPHLSM_INLINE bool sph_diffuses(int role_a, int role_b)
   {
-    return !((role_a == ROLE_SOLID && role_b == ROLE_BOUNDARY) || (role_a == ROLE_BOUNDARY && role_b == ROLE_SOLID));
+    return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
   }
 
   /// Which pairs take the optional wall repulsion: a fluid and a boundary particle.

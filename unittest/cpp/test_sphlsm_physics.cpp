@@ -211,7 +211,7 @@ int main()
   // the interaction matrix of the roles (seed III-D, DualSPHysics' DBC)
   {
     const int want[4][4] = {{0, 0, 0, 0}, {0, 1, 1, 1}, {0, 1, 0, 1}, {0, 1, 1, 0}};    // none fluid boundary solid
-    const int diffuse[4][4] = {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 0}, {1, 1, 0, 1}};  // not solid-boundary
+    const int diffuse[4][4] = {{1, 1, 1, 0}, {1, 1, 1, 0}, {1, 1, 1, 0}, {0, 0, 0, 0}};  // none with solid
     for (int a = 0; a < 4; a++)
       for (int b = 0; b < 4; b++) {
         char name[64];
