@@ -37,7 +37,7 @@ def worker(a):
     from lammps import lammps
     lmp = lammps(cmdargs=common.lammps_args(a.kk) + ["-log", "none", "-var", "drive", "1", "-var", "drop", "0.01",
                                                      "-var", "rhos", "500"])
-    lmp.file(str(ROOT / "examples/boxdrop/in.boxdrop2d"))
+    lmp.file(str(ROOT / "examples/boxdrop/in.boxdrop"))
     lmp.command("thermo 0")
     lmp.command("run 0 post no")
     while lmp.get_thermo("time") < a.warmup:
@@ -92,7 +92,7 @@ def main():
         metrics.append({"name": f"sphlsm_terms_fraction_{label}", "ours": detail[label]["sphlsm_terms_fraction"],
                         "peer": 1.0, "unit": "fraction of a step"})
     result = {"bench": "coupling", "machine": common.machine(),
-              "case": f"examples/boxdrop/in.boxdrop2d, rhos 500, after {a.warmup} s", "steps": a.steps, "reps": a.reps,
+              "case": f"examples/boxdrop/in.boxdrop, rhos 500, after {a.warmup} s", "steps": a.steps, "reps": a.reps,
               "detail": detail, "metrics": metrics}
     common.write(a.out, result)
     return 0

@@ -46,6 +46,11 @@ CASES = {
                   "examples/boxdrop/boxdrop.py",
                   ["--rhos", "500", "--tend", "2.0", "--average", "0.9"],
                   ["--rhos", "500", "1500", "--tend", "4.0", "--mode", "kk", "--plots"]),
+    "boxdrop3d": ("elastic box dropped into water (seed Fig. 2), 3-D: float height vs buoyancy, stability",
+                  "examples/boxdrop/boxdrop.py",
+                  ["--dim", "3", "--rhos", "500", "--tend", "1.0", "--average", "0.4", "--mode", "kk"],
+                  ["--dim", "3", "--rhos", "500", "1500", "--tend", "3.0", "--average", "1.2", "--mode", "kk",
+                   "--plots"]),
     "plate2d": ("water column on a clamped aluminium plate (O'Connor & Rogers 2021), 2-D, sub-cycled: "
                 "mid-span deflection vs plate theory",
                 "examples/plate/plate.py",
