@@ -107,3 +107,17 @@ def test_needs_the_fluid_pair():
     cmds = [c if not c.startswith("pair_coeff") else "pair_coeff * *" for c in cmds]
     res = harness.run("plain", cmds + ["run 0"])
     assert "requires pair_style sphlsm/fluid" in res.error
+
+
+@pytest.mark.parametrize("dt, warned", [(1.0e-2, True), (1.0e-6, False)])
+def test_fixed_step_above_the_limit_warns(mode, dt, warned):
+    """A fixed step is not limited, but one above the limit dt auto would take
+    is named at the start, with that limit (the column's is about 1e-4 s)."""
+    cmds, _ = column(dim=2)
+    cmds = [c if not c.startswith("fix sph all") else f"fix sph all sphlsm/integrate dt {dt}" for c in cmds]
+    res = harness.run(mode, cmds + ["run 0"]).check()
+    text = f"the fixed step dt {dt:.6g} is larger than the stability limit"
+    assert (text in res.log) == warned, res.log[-2000:]
+    if warned:
+        limit = float(res.log.split("larger than the stability limit ")[1].split()[0])
+        assert 1e-5 < limit < 1e-3

@@ -141,3 +141,24 @@ def test_deterministic(mode):
     b = harness.run(mode, cmds, atoms=ATOMS).check()
     for k in ("x", "v", "d_rho", "type"):
         assert np.array_equal(a[k], b[k]), k
+
+
+# ---------------------------------------------------------------------------
+# Bad input that is not one style's argument (those are in each style's tests)
+
+@pytest.mark.parametrize("case, message", [
+    ("atomic", "Bond_style command when no bonds allowed"),           # atom_style without bonds
+    ("no_bonds", "has no lattice connections: create them first"),    # connections where none were made
+    ("few_slots", "exceeded"),                                         # more than extra/bond/per/atom allows
+])
+def test_bad_setup(case, message):
+    cmds = closed_box(steps=0)
+    if case == "atomic":
+        cmds = [c.replace("atom_style bond", "atom_style atomic").replace(
+            " bond/types 2 extra/bond/per/atom 18 extra/special/per/atom 18", "") for c in cmds]
+    elif case == "no_bonds":
+        cmds = [c for c in cmds if not c.startswith("create_bonds")]
+    else:
+        cmds = [c.replace("extra/bond/per/atom 18", "extra/bond/per/atom 4") for c in cmds]
+    res = harness.run("plain", cmds)
+    assert res.error is not None and message in res.error, res.error

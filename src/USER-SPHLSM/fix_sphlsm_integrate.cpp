@@ -149,6 +149,7 @@ void FixSPHLSMIntegrate::init()
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
   if (phase == 0 && dt_full <= 0.0) compute_dt();
+  if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
   update_nsub();
 }
@@ -416,7 +417,7 @@ void FixSPHLSMIntegrate::compute_dt_fluid(double &dt_force, double &dt_acoustic)
 
 /* ---------------------------------------------------------------------- */
 
-void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
+double FixSPHLSMIntegrate::stable_dt(double dt_force, double dt_acoustic)
 {
   const double h = pair->smoothing_length();
   dts[DT_FORCE] = dt_force;
@@ -428,6 +429,32 @@ void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
   // sub-cycled, the solid's limit sets the sub-steps, not the step
   double dt = cfl * MIN(MIN(dts[DT_FORCE], dts[DT_ACOUSTIC]), dts[DT_VISCOUS]);
   if (!subcycle) dt = MIN(dt, dts[DT_SOLID]);
+  return dt;
+}
+
+/* ----------------------------------------------------------------------
+   a fixed step (dt value) is not limited: say so at the start if it is
+   larger than the step dt auto would take there
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::check_fixed_dt()
+{
+  double mine[2], all[2];
+  compute_dt_fluid(mine[0], mine[1]);
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MIN, world);
+  const double limit = stable_dt(all[0], all[1]);
+  if (dt_full > limit && comm->me == 0)
+    error->warning(FLERR, "Fix sphlsm/integrate: the fixed step dt {:.6g} is larger than the stability limit {:.6g} "
+                   "(cfl {} x min(force {:.6g}, acoustic {:.6g}, viscous {:.6g}){}): the run may blow up; use "
+                   "'dt auto' or dt <= {:.6g}", dt_full, limit, cfl, dts[DT_FORCE], dts[DT_ACOUSTIC], dts[DT_VISCOUS],
+                   subcycle ? std::string() : fmt::format(", solid {:.6g}", dts[DT_SOLID]), limit);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
+{
+  double dt = stable_dt(dt_force, dt_acoustic);
   if (dt < dtmin)
     error->all(FLERR, "Fix sphlsm/integrate: the time step collapsed to {:.6g} (dtmin {:.6g}); limits: force {:.6g}, "
                "acoustic {:.6g}, solid {:.6g}.  Check the speed of sound, h and the initial state", dt, dtmin,

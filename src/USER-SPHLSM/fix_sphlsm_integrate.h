@@ -73,6 +73,8 @@ class FixSPHLSMIntegrate : public Fix {
   virtual void compute_dt();
   virtual void compute_dt_fluid(double &dt_force, double &dt_acoustic);
   void combine_dt(double dt_force, double dt_acoustic);
+  double stable_dt(double dt_force, double dt_acoustic);
+  void check_fixed_dt();
   void set_timestep(double);
 };
 
