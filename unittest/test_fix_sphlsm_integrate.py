@@ -121,3 +121,79 @@ def test_fixed_step_above_the_limit_warns(mode, dt, warned):
     if warned:
         limit = float(res.log.split("larger than the stability limit ")[1].split()[0])
         assert 1e-5 < limit < 1e-3
+
+
+# ---------------------------------------------------------------------------
+# rotate: boundary particles on a prescribed rotation (a rotor), with the
+# variable time step (fix move cannot: LAMMPS forbids it a changing step)
+
+P, OMEGA = (0.3, 0.15, 0.0), 20.0    # rad/s about z
+
+
+def rotor(extra=(), integrate="xsph 0.5"):
+    """The collapsing column, and a blade of 6 boundary particles in the dry part of the tank."""
+    cmds, info = column(dim=2)
+    blade = ["region blade block 0.245 0.355 0.145 0.155 -0.5 0.5 units box", "create_atoms 2 region blade",
+             f"set region blade d_rho 1000", "group blade region blade"]
+    cmds = [c for c in cmds if not c.startswith("fix sph all")]
+    cmds = cmds[:cmds.index("group water type 1")] + blade + cmds[cmds.index("group water type 1"):]
+    cmds += [f"fix sph all sphlsm/integrate {integrate} rotate blade {P[0]} {P[1]} {P[2]} 0 0 1 {OMEGA}",
+             "variable t equal time", *extra]
+    return cmds
+
+
+def rotated(x0, t):
+    c, s = np.cos(OMEGA * t), np.sin(OMEGA * t)
+    d = x0 - np.array(P)
+    r = np.array(P) + np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1], d[:, 2]], axis=1)
+    v = OMEGA * np.stack([-(r[:, 1] - P[1]), r[:, 0] - P[0], np.zeros(len(r))], axis=1)
+    return r, v
+
+
+@pytest.fixture(scope="module")
+def blade_start():
+    res = harness.run("plain", rotor(["run 0"]), atoms=["x"], variables=["t"]).check()
+    blade = (np.abs(res["x"][:, 1] - 0.15) < 0.006) & (res["x"][:, 0] > 0.24) & (res["x"][:, 0] < 0.36)
+    assert blade.sum() == 6
+    return res["x"], blade
+
+
+def test_rotate_follows_the_rotation(mode, blade_start):
+    """After 200 LAMMPS steps of variable length the blade is where the exact
+    rotation puts it at the final time, with the velocity omega x r."""
+    x0, blade = blade_start
+    res = harness.run(mode, rotor(["run 200"]), atoms=["x", "v"], variables=["t"]).check()
+    t = res.variables["t"]
+    assert OMEGA * t > 0.2                                  # it turned (more than 11 degrees)
+    r, v = rotated(x0[blade], t)
+    assert np.abs(res["x"][blade] - r).max() <= 1e-12
+    assert np.abs(res["v"][blade] - v).max() <= 1e-10
+    water = ~blade & (x0[:, 0] < 0.1) & (x0[:, 1] > 0)
+    assert np.abs(res["x"][water] - x0[water]).max() > 1e-3   # the water moved on its own
+
+
+def test_rotate_restart(mode, tmp_path):
+    """Restarted between a predictor and a corrector, the rotation goes on from its origin."""
+    whole = harness.run(mode, rotor(["run 60"]), atoms=["x", "v"]).check()
+    harness.run(mode, rotor(["run 31", f"write_restart {tmp_path}/r.restart"])).check()
+    again = ["atom_modify map array", f"read_restart {tmp_path}/r.restart", "fix rho all property/atom d_rho ghost yes",
+             "comm_modify vel yes", "group water type 1", "region blade block 0.245 0.355 0.145 0.155 -0.5 0.5 units box",
+             "group blade region blade", "fix gravity water gravity 9.81 vector 0 -1 0",
+             f"fix sph all sphlsm/integrate xsph 0.5 rotate blade {P[0]} {P[1]} {P[2]} 0 0 1 {OMEGA}", "run 29"]
+    res = harness.run(mode, again, atoms=["x", "v"]).check()
+    assert np.abs(res["x"] - whole["x"]).max() <= 1e-12
+    assert np.abs(res["v"] - whole["v"]).max() <= 1e-9
+
+
+@pytest.mark.parametrize("change, message", [
+    ("rotate blade", "rotate water"),
+    ("rotate blade", "rotate nosuch"),
+    (" 0 0 1 ", " 0 0 0 "),
+])
+def test_rotate_bad_input(change, message):
+    old, new = change, message
+    cmds = [c.replace(old, new) if c.startswith("fix sph") else c for c in rotor(["run 0"])]
+    res = harness.run("plain", cmds)
+    want = {"rotate water": "must hold boundary particles", "rotate nosuch": "group nosuch does not exist",
+            " 0 0 0 ": "axis must not be zero"}[new]
+    assert res.error is not None and want in res.error, res.error

@@ -18,6 +18,7 @@
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "integrate.h"
 #include "modify.h"
 #include "output.h"
@@ -40,7 +41,8 @@ static constexpr double BIG = 1.0e300;
 
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
-    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1)
+    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1), rotbit(0),
+    rot_p{0.0, 0.0, 0.0}, rot_a{0.0, 0.0, 1.0}, rot_omega(0.0), rot_t0(-1.0), ix0(-1)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -80,6 +82,16 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       if (strcmp(arg[iarg], "dtmin") == 0) dtmin = value;
       else dtmax = value;
       iarg += 2;
+    } else if (strcmp(arg[iarg], "rotate") == 0) {
+      if (iarg + 9 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate rotate", error);
+      rot_group = arg[iarg + 1];
+      for (int k = 0; k < 3; k++) rot_p[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
+      for (int k = 0; k < 3; k++) rot_a[k] = utils::numeric(FLERR, arg[iarg + 5 + k], false, lmp);
+      rot_omega = utils::numeric(FLERR, arg[iarg + 8], false, lmp);
+      const double len = sqrt(rot_a[0] * rot_a[0] + rot_a[1] * rot_a[1] + rot_a[2] * rot_a[2]);
+      if (len == 0.0) error->all(FLERR, iarg + 5, "Fix sphlsm/integrate rotate axis must not be zero");
+      for (double &c : rot_a) c /= len;
+      iarg += 9;
     } else if (strcmp(arg[iarg], "subcycle") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate subcycle", error);
       subcycle = utils::logical(FLERR, arg[iarg + 1], false, lmp);
@@ -105,8 +117,8 @@ FixSPHLSMIntegrate::~FixSPHLSMIntegrate()
 void FixSPHLSMIntegrate::post_constructor()
 {
   id_state = std::string("SPHLSM_STATE_") + id;
-  modify->add_fix(
-      fmt::format("{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 d2_sphlsm_dx 3 ghost no", id_state));
+  modify->add_fix(fmt::format(
+      "{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 d2_sphlsm_dx 3 d2_sphlsm_x0 3 ghost no", id_state));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -130,8 +142,23 @@ void FixSPHLSMIntegrate::init()
   irho_n = atom->find_custom("sphlsm_rho_n", flag, cols);
   iv_n = atom->find_custom("sphlsm_v_n", flag, cols);
   idx = atom->find_custom("sphlsm_dx", flag, cols);
+  ix0 = atom->find_custom("sphlsm_x0", flag, cols);
   if (irho < 0) error->all(FLERR, "Fix sphlsm/integrate requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
-  if (irho_n < 0 || iv_n < 0 || idx < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  if (irho_n < 0 || iv_n < 0 || idx < 0 || ix0 < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  rotbit = 0;
+  if (!rot_group.empty()) {
+    const int igroup = group->find(rot_group);
+    if (igroup < 0) error->all(FLERR, "Fix sphlsm/integrate rotate: group {} does not exist", rot_group);
+    rotbit = group->bitmask[igroup];
+    // its atoms must be boundary particles: the integrator moves no others by a prescribed motion
+    int bad = 0, anybad = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & rotbit) && (!(atom->mask[i] & groupbit) || !pair->is_boundary(atom->type[i]))) bad = 1;
+    MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
+    if (anybad)
+      error->all(FLERR, "Fix sphlsm/integrate rotate: group {} must hold boundary particles (pair_coeff ... boundary) "
+                 "of the fix's group only", rot_group);
+  }
   solidbit = 0;
   for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid")) solidbit |= ifix->groupbit;
   if (subcycle && !solidbit)
@@ -148,6 +175,7 @@ void FixSPHLSMIntegrate::init()
 
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
+  if (rotbit) setup_rotation();
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
@@ -214,6 +242,8 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dt = dt_full;
+  double **x0 = atom->darray[ix0];
+  const double tnow = now();
 
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
@@ -225,8 +255,9 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
       if (has_rho) rho[i] += 0.5 * dt * pair->drho[i];
     } else if (has_rho)
       rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
-    if (pair->is_boundary(t)) {    // moved by fix move, or fixed
+    if (pair->is_boundary(t)) {    // fixed, or rotated (the rotate keyword)
       rho[i] = phys::sph_boundary_density(rho[i], pair->rest_density(t));
+      if (amask[i] & rotbit) phys::rotate_about(rot_p, rot_a, rot_omega, tnow - rot_t0, x0[i], x[i], v[i]);
       continue;
     }
     if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()
@@ -510,11 +541,11 @@ double FixSPHLSMIntegrate::compute_vector(int n)
 
 void FixSPHLSMIntegrate::write_restart(FILE *fp)
 {
-  const double list[2] = {double(phase), dt_full};
+  const double list[3] = {double(phase), dt_full, rot_t0};
   if (comm->me == 0) {
     const int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
+    fwrite(list, sizeof(double), 3, fp);
   }
 }
 
@@ -525,4 +556,34 @@ void FixSPHLSMIntegrate::restart(char *buf)
   const auto *list = (double *) buf;
   phase = static_cast<int>(list[0]);
   dt_full = list[1];
+  rot_t0 = list[2];
+}
+
+/* ----------------------------------------------------------------------
+   simulation time at the end of the current LAMMPS step (final_integrate
+   comes after the step's ntimestep++)
+------------------------------------------------------------------------- */
+
+double FixSPHLSMIntegrate::now() const
+{
+  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+/* ----------------------------------------------------------------------
+   the rotation's origin: the positions at the first setup (a restart keeps
+   them and the time); the velocities of the rotated particles from the start
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::setup_rotation()
+{
+  double **x = atom->x, **v = atom->v, **x0 = atom->darray[ix0];
+  const int *amask = atom->mask;
+  if (rot_t0 < 0.0) {
+    rot_t0 = now();
+    for (int i = 0; i < atom->nlocal; i++)
+      if (amask[i] & rotbit)
+        for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    if (amask[i] & rotbit) phys::rotate_about(rot_p, rot_a, rot_omega, now() - rot_t0, x0[i], x[i], v[i]);
 }

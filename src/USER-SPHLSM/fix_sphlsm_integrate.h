@@ -51,6 +51,14 @@ class FixSPHLSMIntegrate : public Fix {
   int subcycle;              // 1: the solid takes elastic sub-steps within the fluid step
   int solidbit;              // atoms of the sphlsm/solid fixes' groups
   int nsub;                  // sub-steps per symplectic step
+  // prescribed rotation of a group of boundary particles (rotate keyword)
+  int rotbit;                // its group's bit, 0: none
+  std::string rot_group;
+  double rot_p[3], rot_a[3], rot_omega;
+  double rot_t0;             // simulation time of its origin (< 0: not yet set)
+  int ix0;                   // per-atom positions at the origin
+  double now() const;        // simulation time at the end of the current LAMMPS step
+  void setup_rotation();
 
   virtual void predictor();
   virtual void corrector();

@@ -42,10 +42,22 @@ FixSPHLSMIntegrateKokkos<DeviceType>::FixSPHLSMIntegrateKokkos(LAMMPS *lmp, int 
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 {
+  atomKK->sync(Host, TYPE_MASK | MASK_MASK);    // the rotate group's check reads them
   FixSPHLSMIntegrate::init();
   kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
   if (!kpair)
     error->all(FLERR, "Fix sphlsm/integrate/kk requires pair_style sphlsm/fluid/kk (run with -sf kk, or use the plain fix)");
+}
+
+/* ----------------------------------------------------------------------
+   the plain fix's setup sets the rotation's origin and velocities on the host
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::setup(int vflag)
+{
+  if (rotbit) atomKK->sync(Host, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
+  FixSPHLSMIntegrate::setup(vflag);
+  if (rotbit) atomKK->modified(Host, X_MASK | V_MASK | DARRAY_MASK);
 }
 
 /* ----------------------------------------------------------------------
@@ -64,6 +76,9 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto mass = atomKK->k_mass.view<DeviceType>();
   auto dvector = atomKK->k_dvector.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
+  auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
+  const Rotation rot = {{rot_p[0], rot_p[1], rot_p[2]}, {rot_a[0], rot_a[1], rot_a[2]}, rot_omega, now() - rot_t0};
+  const int rbit = rotbit;
   auto drho = kpair->d_drho;
   auto xsph = kpair->d_xsph;
   auto props = kpair->d_props;
@@ -81,8 +96,17 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
       if (has_rho) dvector(ir, i) += 0.5 * dt * drho(i);
     } else if (has_rho)
       dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
-    if (p.role == phys::ROLE_BOUNDARY) {    // moved by fix move, or fixed
+    if (p.role == phys::ROLE_BOUNDARY) {    // fixed, or rotated (the rotate keyword)
       dvector(ir, i) = phys::sph_boundary_density(double(dvector(ir, i)), p.rho0);
+      if (mask(i) & rbit) {
+        const double r0[3] = {x0(i, 0), x0(i, 1), x0(i, 2)};
+        double r[3], w[3];
+        phys::rotate_about(rot.p, rot.a, rot.omega, rot.t, r0, r, w);
+        for (int d = 0; d < 3; d++) {
+          x(i, d) = r[d];
+          v(i, d) = w[d];
+        }
+      }
       return;
     }
     if (mask(i) & subbit) return;    // x, v: subcycle_solid()
@@ -186,6 +210,9 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_resta
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
+  auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
+  const Rotation rot = {{rot_p[0], rot_p[1], rot_p[2]}, {rot_a[0], rot_a[1], rot_a[2]}, rot_omega, now() - rot_t0};
+  const int rbit = rotbit;
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
   auto list = d_sublist;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {

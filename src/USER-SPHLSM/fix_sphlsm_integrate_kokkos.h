@@ -31,6 +31,7 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
  public:
   FixSPHLSMIntegrateKokkos(class LAMMPS *, int, char **);
   void init() override;
+  void setup(int) override;
 
  protected:
   PairSPHLSMFluidKokkos<DeviceType> *kpair;
@@ -38,6 +39,9 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void corrector() override;
   void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
   template <int PHASE> void advance_kk();
+  struct Rotation {    // the rotate keyword, by value into the device loop
+    double p[3], a[3], omega, t;
+  };
   void sub_save() override;
   void sub_split() override;
   void sub_restart() override;

@@ -507,6 +507,27 @@ namespace phys {
     else visc_diff(IntC<KERNEL_WENDLAND>());
   }
 
+  /// Prescribed rotation of a boundary particle (a rotor): about the axis
+  /// through p with unit direction a at angular velocity omega (rad/s, right
+  /// hand), from its position r0 at the time origin to time t after it
+  /// (Rodrigues: r = c d + s (a x d) + (1 - c)(a . d) a, d = r0 - p,
+  /// c = cos(omega t), s = sin(omega t)); velocity omega a x (r - p).
+  template <class T> SPHLSM_INLINE void rotate_about(const T p[3], const T a[3], T omega, T t, const T r0[3],
+                                                    T r[3], T v[3])
+  {
+    const T d[3] = {r0[0] - p[0], r0[1] - p[1], r0[2] - p[2]};
+    const T c = cos(omega * t), s = sin(omega * t), ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+    const T axd[3] = {a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]};
+    T e[3];
+    for (int k = 0; k < 3; k++) {
+      e[k] = c * d[k] + s * axd[k] + (T(1) - c) * ad * a[k];
+      r[k] = p[k] + e[k];
+    }
+    v[0] = omega * (a[1] * e[2] - a[2] * e[1]);
+    v[1] = omega * (a[2] * e[0] - a[0] * e[2]);
+    v[2] = omega * (a[0] * e[1] - a[1] * e[0]);
+  }
+
   /// Symplectic predictor of DualSPHysics for one component of one particle:
   /// x^{n+1/2} = x^n + dt/2 (v^n + eps xsph^n), v^{n+1/2} = v^n + dt/2 a^n.
   template <class T, class R> SPHLSM_INLINE void sph_predict(R &&x, R &&v, T a, T xsph, T eps, T dt)
