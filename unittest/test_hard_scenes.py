@@ -15,6 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,3 +52,67 @@ def test_hard_scene(name, mode, tmp_path):
     assert m["rho_dev"]["value"] <= 0.05, m["rho_dev"]
     assert m["fluid_in_box"]["value"] == 0, m["fluid_in_box"]
     assert m["energy_gain"]["value"] <= 0.05, m["energy_gain"]
+
+
+# ---------------------------------------------------------------------------
+# A soft body at 10 m/s onto a rotating blade (the turbine's tip speed):
+# 2-D, periodic water at rest without gravity, a blade of boundary particles
+# (0.2 m x 3 layers) turning at 100 rad/s (tip 10 m/s, fix sphlsm/integrate
+# rotate) so that its left arm sweeps up, a soft block (E = 1 MPa, 6 x 6
+# particles) shot down at it at 10 m/s, 4 spacings above that arm.  c0 =
+# 300 m/s (an impact raises the density by U/c0, 3 %).  Asserts: nothing lost
+# or NaN, connections kept, mass exact, density within 5 %, no fluid in the
+# block, and that it was struck: its vertical momentum reversed (drag alone
+# only slows it).  No energy bound: the prescribed blade does work.
+
+BLADE_STEPS = 3000
+
+
+def blade_scene(steps=BLADE_STEPS):
+    import harness.coupled as hc
+    dp, c0 = 0.01, 300.0
+    h = 1.2 * 2 ** 0.5 * dp
+    return [
+        "units si", "dimension 2", "boundary p p p", "atom_style bond", "atom_modify map array",
+        f"lattice sq {dp} origin 0.5 0.5 0.0", "region box block 0 0.5 0 0.4 -0.5 0.5 units box",
+        "create_box 4 box bond/types 2 extra/bond/per/atom 8 extra/special/per/atom 8",
+        "region blade block 0.2 0.4 0.185 0.215 -0.5 0.5 units box",
+        "region body block 0.2 0.26 0.25 0.31 -0.5 0.5 units box",
+        "region water union 2 blade body side out", "create_atoms 1 region water", "create_atoms 2 region blade",
+        "create_atoms 3 region body", "mass * 1.0", "reset_atoms id sort yes",
+        "group water type 1", "group blade type 2", "group body type 3 4",
+        "fix p all property/atom rmass d_rho ghost yes", f"set group all mass {1000.0 * dp * dp}",
+        "set group all d_rho 1000.0",
+        "special_bonds lj/coul 0 1 1", "bond_style sphlsm/spring", f"bond_coeff 1 {dp}", f"bond_coeff 2 {2 ** 0.5 * dp!r}",
+        "comm_modify vel yes", f"pair_style sphlsm/fluid {h!r} viscosity artificial 0.02 delta 0.1", "pair_coeff * *",
+        f"pair_coeff 1 1 1000.0 {c0}", f"pair_coeff 2 2 1000.0 {c0} boundary",
+        f"pair_coeff 4 4 1000.0 {c0} solid 1100.0 volume {dp * dp}",
+        f"create_bonds many body body 1 {0.99 * dp} {1.01 * dp}",
+        f"create_bonds many body body 2 {1.40 * dp} {1.42 * dp}", "special_bonds lj/coul 1 1 1",
+        f"neighbor {0.1 * h} bin",
+        "velocity body set 0.0 -10.0 0.0 units box",
+        "fix solid body sphlsm/solid material 3*4 E 1.0e6 nu 0.3 rho 1100 damping 0.05 mass lumped",
+        "fix iface all sphlsm/interface 3 4",
+        "fix sph all sphlsm/integrate xsph 0.5 subcycle yes rotate blade 0.3 0.2 0.0 0 0 1 -100.0",
+        "fix 2d all enforce2d", "variable px equal mass(body)*vcm(body,x)", "variable py equal mass(body)*vcm(body,y)",
+        "variable t equal time", "variable nb equal bonds", f"run {steps}",
+    ]
+
+
+def test_soft_body_onto_rotating_blade(mode):
+    import harness
+    from sphlsm.geometry import body_cells, inside
+    atoms = ["x", "v", "type", "rmass", "d_rho"]
+    start = harness.run(mode, blade_scene(0), atoms=atoms, variables=["px", "py", "nb"]).check()
+    end = harness.run(mode, blade_scene(), atoms=atoms, variables=["px", "py", "t", "nb"]).check()
+    body = start["type"] >= 3
+    assert len(end["type"]) == len(start["type"]) and end.variables["nb"] == start.variables["nb"]
+    assert np.isfinite(end["x"]).all() and np.isfinite(end["v"]).all()
+    assert end["rmass"].sum() == start["rmass"].sum()
+    water = end["type"] == 1
+    assert np.abs(end["d_rho"][water] / 1000.0 - 1).max() < 0.05
+    cells = body_cells(start["x"][body, :2])
+    assert inside(end["x"][water, :2], end["x"][body, :2], cells) == 0
+    p0 = [start.variables["px"], start.variables["py"]]
+    p1 = [end.variables["px"], end.variables["py"]]
+    assert p0[1] < 0 < p1[1], (p0, p1)                                 # the blade struck it

@@ -32,6 +32,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
+from sphlsm.geometry import body_cells, inside  # noqa: E402
 from sphlsm.run import Checks, gather, metric, start, write_summary  # noqa: E402
 
 RHO0, A, G = 1000.0, 0.2, 9.81
@@ -47,27 +48,6 @@ def reference_height(rhos, dp, dim, W, D, a=A):
         return b / 2, "sinks"
     d = M / (RHO0 * b ** (dim - 1))
     return D + d * (b / W) ** (dim - 1) - d + b / 2, "floats"
-
-
-def body_cells(x0):
-    """Simplices (triangles, tetrahedra) that tile the body at its start positions x0 (n x dim); the
-    same simplices at the current positions are the deformed body, piecewise linear between its particles."""
-    from scipy.spatial import Delaunay
-    cells = Delaunay(x0, qhull_options="QJ").simplices    # QJ: the lattice's cocircular points, joggled
-    vol = np.abs(np.linalg.det(x0[cells[:, 1:]] - x0[cells[:, :1]]))
-    return cells[vol > 1e-6 * vol.max()]                  # without the flat ones joggling leaves
-
-
-def inside(points, xb, cells):
-    """How many of the points lie inside the deformed body: in a simplex of `cells` at positions xb."""
-    lo, hi = xb.min(axis=0), xb.max(axis=0)
-    p = points[((points >= lo) & (points <= hi)).all(axis=1)]
-    if len(p) == 0:
-        return 0
-    v0 = xb[cells[:, 0]]
-    edges = np.transpose(xb[cells[:, 1:]] - v0[:, None, :], (0, 2, 1))    # columns: edges from vertex 0
-    lam = np.einsum("sij,psj->psi", np.linalg.inv(edges), p[:, None, :] - v0[None])
-    return int(((lam >= -1e-9).all(axis=-1) & (lam.sum(axis=-1) <= 1 + 1e-9)).any(axis=1).sum())
 
 
 def run(rhos, tend, dp, dim, mode, average, E, out=None, scene=None, a=A, v0=0.0, every=0.1, mach=0.1):
