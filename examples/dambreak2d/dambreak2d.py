@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """2-D dam break on a dry floor against Martin & Moyce (1952).
 
-    python3 dambreak2d.py [--n 20 40] [--mode plain|kk] [--out DIR] [--plots]
+    python3 dambreak2d.py [--n 20 40] [--mode plain|kk] [--out DIR] [--plots] [--long T]
 
 A water column a = 0.1 m wide and 2a high against the left wall of a tank
 5a long collapses under gravity.  The front position Z = x/a (x measured
@@ -9,8 +9,16 @@ from the wall to the foremost particle's edge, particles within 2 dp of the
 floor) is compared with the measured (T, Z), T = t sqrt(2 g / a).  n
 particles across the column (dp = a/n); artificial viscosity alpha = 0.01
 and delta-SPH 0.1 (DualSPHysics' usual dam-break choice), XSPH 0.5, Wendland
-kernel, c0 = 10 sqrt(2 g a).  Tolerance per point: 10 % (stated a priori;
+kernel, c0 = 10 sqrt(2 g a) (--mach 0.1).  Tolerance per point: 10 % (stated a priori;
 the experiment's gate release delays the early front, SPH usually leads).
+
+--long T goes on to time T (the tank's top open): the wave runs up the far
+wall, overturns, splashes and reconnects, sloshing for the rest of the run
+(T = 6.5 s is over 1e5 steps at 20 across).  Checked every 0.1 s: no atom
+lost, no NaN, mass exact, fluid density within 5 % of rho0, and the
+mechanical energy (kinetic + gravitational) never above its start by more
+than 1 % of what the collapse can release (down to the water at rest, 0.4 a
+deep): the run only dissipates.
 """
 
 import argparse
@@ -25,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
-from sphlsm.run import instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, instance, metric, write_summary  # noqa: E402
 
 A, G = 0.1, 9.81
 MARTIN_MOYCE = [(0.41, 1.11), (0.84, 1.23), (1.19, 1.44), (1.43, 1.67), (1.63, 1.89), (1.82, 2.11), (1.97, 2.33),
@@ -40,15 +48,17 @@ def front(lmp, dp):
     return (x[low, 0].max() + 0.5 * dp) / A
 
 
-def run(n, mode="plain"):
+def run(n, mode="plain", long_t=None, mach=0.1):
     dp = A / n
-    c0 = 10 * math.sqrt(2 * G * A)
+    c0 = math.sqrt(2 * G * A) / mach
     cmds, info = fluid.tank(5 * A, 2 * A, 2.5 * A, dp, dim=2, c0=c0, g=G, viscosity="artificial 0.01",
-                            pair_args="delta 0.1", water_width=A)
+                            pair_args="delta 0.1", water_width=A, open_top=bool(long_t))
     cmds += ["fix gravity water gravity 9.81 vector 0 -1 0", "fix sph all sphlsm/integrate xsph 0.5",
-             "fix 2d all enforce2d", "thermo 1000", "run 0"]
+             "fix 2d all enforce2d", "thermo 1000", "compute ke all ke", "variable epot atom mass*9.81*y",
+             "compute pe water reduce sum v_epot", "variable emech equal c_ke+c_pe", "run 0"]
     lmp = instance(mode)
     lmp.commands_list(cmds)
+    e0 = lmp.extract_variable("emech")
     scale = math.sqrt(2 * G / A)
     t0, steps, rows = time.perf_counter(), 0, []
     for T, Zref in MARTIN_MOYCE:
@@ -59,8 +69,25 @@ def run(n, mode="plain"):
         rows.append({"T": T, "T_sim": lmp.get_thermo("time") * scale, "Z": Z, "Z_ref": Zref, "error": Z / Zref - 1})
     wall = time.perf_counter() - t0
     natoms = lmp.get_natoms()
+    out = {"n": n, "dp": dp, "rows": rows, "steps": steps, "wall_s": wall, "particles": natoms}
+    if long_t:
+        out["long"] = long_run(lmp, long_t, e0)
+        out["steps"] += out["long"]["steps"]
+        out["wall_s"] += out["long"]["wall_s"]
     lmp.close()
-    return {"n": n, "dp": dp, "rows": rows, "steps": steps, "wall_s": wall, "particles": natoms}
+    return out
+
+
+def long_run(lmp, tend, e0):
+    """Go on to tend with the stability checks; the energy gain is over what the collapse can release."""
+    checks = Checks(lmp)
+    m_water = 1000.0 * 2 * A * A                           # per unit thickness
+    release = e0 - m_water * G * 0.2 * A                   # down to rest, 0.4 a deep: centre at 0.2 a
+    hist, steps, wall = checks.drive(tend, 200, 0.1, lambda t: [t, lmp.extract_variable("emech")])
+    e = np.array(hist)[:, 1]
+    gain = float((e.max() - e0) / release)
+    return {"tend": float(hist[-1][0]), "steps": steps, "wall_s": wall, "energy_gain": gain,
+            "dissipated": float((e0 - e[-1]) / release), "checks": checks, "failure": checks.failure}
 
 
 def main(argv=None):
@@ -69,13 +96,24 @@ def main(argv=None):
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--plots", action="store_true")
     ap.add_argument("--out")
+    ap.add_argument("--long", type=float, help="go on to this time with the stability checks (s)")
+    ap.add_argument("--mach", type=float, default=0.1,
+                    help="Mach number of sqrt(2 g a): c0 = sqrt(2 g a)/mach (impacts raise the density by about U/c0)")
     a = ap.parse_args(argv)
     runs, metrics = [], []
     for n in a.n:
-        r = run(n, a.mode)
+        r = run(n, a.mode, a.long, a.mach)
         runs.append(r)
         for row in r["rows"]:
             metrics.append(metric(f"front_n{n}_T{row['T']:.2f}", row["Z"], row["Z_ref"], row["error"], 0.10))
+        if a.long:
+            lr = r.pop("long")
+            metrics.extend(lr["checks"].metrics(f"_n{n}", rho_tol=0.05))
+            metrics.append(metric(f"energy_gain_n{n}", lr["energy_gain"], 0.0, lr["energy_gain"], 0.01))
+            print(f"n = {n}: long run to t = {lr['tend']:.2f} s, {lr['steps']} steps, {lr['wall_s']:.0f} s: "
+                  f"stable {lr['checks'].stable}, max |rho/rho0-1| {100 * lr['checks'].worst['rho_dev']:.2f} %, "
+                  f"energy gain {100 * lr['energy_gain']:+.3f} %, dissipated {100 * lr['dissipated']:.1f} % of what "
+                  f"the collapse releases{' (' + lr['failure'].splitlines()[0] + ')' if lr['failure'] else ''}")
         print(f"n = {n} across (dp = {r['dp']:.4g} m, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s):")
         for row in r["rows"]:
             print(f"  T = {row['T']:.2f}  Z = {row['Z']:.3f}  Martin & Moyce {row['Z_ref']:.2f}  {100 * row['error']:+.1f} %")

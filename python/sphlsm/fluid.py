@@ -39,11 +39,12 @@ def box(n, dp, dim=3, periodic=True, rho0=1000.0, c0=20.0, h=None, extra_types=0
 
 
 def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0, g=9.81, c0=None, h=None,
-         viscosity="laminar 1e-6", pair_args="", atom_style="atomic", water_width=None):
+         viscosity="laminar 1e-6", pair_args="", atom_style="atomic", water_width=None, open_top=False):
     """Commands for water of depth `depth` in a tank `width` wide (x) and
     `height` high (z) (the water only `water_width` wide against the wall at
     x = 0 if given: a dam break), with walls and a floor of boundary particles (type 2,
     DualSPHysics' dynamic boundaries), periodic along y over `length` in 3-D.
+    open_top: the domain is shrink-wrapped above (splashes may rise out of the tank).
     Water and boundary particles start in hydrostatic equilibrium:
     rho = rho0 (1 + rho0 g max(H - z, 0)/B)^(1/gamma).
     Returns (commands, info) with h, c0 and the particle layout."""
@@ -60,12 +61,12 @@ def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0,
         box = f"region box block {-wall} {width + wall} 0 {length} {-wall} {height} units box"
         water = f"region water block 0 {ww} 0 {length} 0 {depth} units box"
         inside = f"region walls block 0 {width} INF INF 0 INF side out units box"
-        bnd = "f p f"
+        bnd = "f p fm" if open_top else "f p f"
     else:
         box = f"region box block {-wall} {width + wall} {-wall} {height} -0.5 0.5 units box"
         water = f"region water block 0 {ww} 0 {depth} -0.5 0.5 units box"
         inside = f"region walls block 0 {width} 0 INF INF INF side out units box"
-        bnd = "f f p"
+        bnd = "f fm p" if open_top else "f f p"
     cmds = [
         "units si", f"dimension {dim}", f"boundary {bnd}", f"atom_style {atom_style}", "atom_modify map array",
         f"lattice {'sc' if dim == 3 else 'sq'} {dp} origin 0.5 0.5 {0.5 if dim == 3 else 0.0}", box,

@@ -33,13 +33,17 @@ def write_summary(out, case, runs, metrics, notes=""):
 
 
 def gather(lmp):
-    """Positions, types, densities and masses of all atoms, in atom-ID order (numpy)."""
+    """Positions, types, densities and masses (per atom, or per type) of all atoms, in atom-ID order (numpy)."""
     import numpy as np
     n = lmp.get_natoms()
-    return (np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3).copy(),
-            np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n).copy(),
-            np.ctypeslib.as_array(lmp.gather("d_rho", 1, 1)).reshape(n).copy(),
-            np.ctypeslib.as_array(lmp.gather("rmass", 1, 1)).reshape(n).copy())
+    types = np.ctypeslib.as_array(lmp.gather("type", 0, 1)).reshape(n).copy()
+    if lmp.extract_setting("rmass_flag"):
+        m = np.ctypeslib.as_array(lmp.gather("rmass", 1, 1)).reshape(n).copy()
+    else:
+        per_type = np.ctypeslib.as_array(lmp.extract_atom("mass"), shape=(lmp.extract_setting("ntypes") + 1,))
+        m = per_type[types]
+    return (np.ctypeslib.as_array(lmp.gather("x", 1, 3)).reshape(n, 3).copy(), types,
+            np.ctypeslib.as_array(lmp.gather("d_rho", 1, 1)).reshape(n).copy(), m)
 
 
 class Checks:
