@@ -116,3 +116,71 @@ def test_soft_body_onto_rotating_blade(mode):
     p0 = [start.variables["px"], start.variables["py"]]
     p1 = [end.variables["px"], end.variables["py"]]
     assert p0[1] < 0 < p1[1], (p0, p1)                                 # the blade struck it
+
+
+# ---------------------------------------------------------------------------
+# A thin layer: one particle of skin (E = 18 MPa, rho 1100) over soft blubber
+# (E = 0.5 MPa, rho 930): a slab of 20 x 5 particles (0.2 m x 0.05 m) lying on the floor of a tank
+# under 0.15 m of water, loaded by its weight and the water's, 0.17 s.  Two
+# materials in one lattice, each with its LSM and SPH-LSM type.  Asserts: no
+# atom or connection lost, nothing NaN, mass exact, density within 5 %, no
+# fluid inside the slab, the skin still the slab's top row, and the
+# mechanical energy never above its start (it settles: the start is
+# hydrostatic for the water only).
+
+def skin_scene(steps):
+    dp = 0.01
+    h = 1.2 * 2 ** 0.5 * dp
+    c0 = (9.81 * 0.15) ** 0.5 / 0.05
+    B = c0 * c0 * 1000.0 / 7
+    return [
+        "units si", "dimension 2", "boundary f fm p", "atom_style bond", "atom_modify map array",
+        f"lattice sq {dp} origin 0.5 0.5 0.0", "region box block -0.04 0.34 -0.04 0.3 -0.5 0.5 units box",
+        "create_box 6 box bond/types 2 extra/bond/per/atom 8 extra/special/per/atom 8",
+        "region slab block 0.05 0.25 0 0.05 -0.5 0.5 units box", "region skin block 0.05 0.25 0.04 0.05 -0.5 0.5 units box",
+        "region tank block 0 0.3 0 0.15 -0.5 0.5 units box",
+        "region slabout block 0.05 0.25 0 0.05 -0.5 0.5 side out units box",
+        "region water intersect 2 tank slabout", "create_atoms 1 region water",
+        "region inner block 0 0.3 0 INF -0.5 0.5 side out units box",
+        "region low block INF INF INF 0.25 INF INF units box", "region walls intersect 2 inner low",
+        "create_atoms 2 region walls", "create_atoms 3 region slab", "set region skin type 5",
+        "mass * 1.0", "reset_atoms id sort yes",
+        "group water type 1", "group walls type 2", "group body type 3 4 5 6", "group mobile union water body",
+        "fix p all property/atom rmass d_rho ghost yes", f"set group all mass {1000.0 * dp * dp}",
+        f"variable rhyd atom 1000*(1+1000*9.81*(0.15-y)*(y<0.15)/{B})^(1/7)", "set group all d_rho v_rhyd",
+        "set group body d_rho 1000.0",
+        "special_bonds lj/coul 0 1 1", "bond_style sphlsm/spring", f"bond_coeff 1 {dp}", f"bond_coeff 2 {2 ** 0.5 * dp!r}",
+        "comm_modify vel yes", f"pair_style sphlsm/fluid {h!r} viscosity artificial 0.02 delta 0.1 "
+        f"repulsion {5 * 9.81 * 0.15} {dp}", "pair_coeff * *",
+        f"pair_coeff 1 1 1000.0 {c0}", f"pair_coeff 2 2 1000.0 {c0} boundary",
+        f"pair_coeff 4 4 1000.0 {c0} solid 930.0 volume {dp * dp}", f"pair_coeff 6 6 1000.0 {c0} solid 1100.0 volume {dp * dp}",
+        f"create_bonds many body body 1 {0.99 * dp} {1.01 * dp}",
+        f"create_bonds many body body 2 {1.40 * dp} {1.42 * dp}", "special_bonds lj/coul 1 1 1",
+        f"neighbor {0.1 * h} bin",
+        "fix solid body sphlsm/solid material 3*4 E 5.0e5 nu 0.45 rho 930 damping 0.05 "
+        "material 5*6 E 1.8e7 nu 0.45 rho 1100 damping 0.05 mass lumped",
+        "fix iface all sphlsm/interface 3 4 5 6", "fix gravity mobile gravity 9.81 vector 0 -1 0",
+        "fix sph all sphlsm/integrate xsph 0.5 subcycle yes", "fix 2d all enforce2d",
+        "compute ke all ke", "variable epot atom mass*9.81*y", "compute pe mobile reduce sum v_epot",
+        "variable emech equal c_ke+c_pe", "variable nb equal bonds", "variable t equal time",
+        "variable nsub equal f_sph[6]", f"run {steps}",
+    ]
+
+
+def test_thin_skin_layer(mode):
+    import harness
+    from sphlsm.geometry import body_cells, inside
+    atoms = ["x", "v", "type", "rmass", "d_rho"]
+    start = harness.run(mode, skin_scene(0), atoms=atoms, variables=["nb", "emech"]).check()
+    end = harness.run(mode, skin_scene(2400), atoms=atoms, variables=["nb", "emech", "t", "nsub"]).check()
+    body, skin = start["type"] >= 3, start["type"] >= 5
+    assert skin.sum() == 20 and body.sum() == 100    # 20 x 5, the top row skin
+    assert end.variables["t"] > 0.15 and end.variables["nsub"] > 1
+    assert len(end["type"]) == len(start["type"]) and end.variables["nb"] == start.variables["nb"] > 0
+    assert np.isfinite(end["x"]).all() and np.isfinite(end["v"]).all()
+    assert end["rmass"].sum() == start["rmass"].sum()
+    water = end["type"] == 1
+    assert np.abs(end["d_rho"][water] / 1000.0 - 1).max() < 0.05
+    assert inside(end["x"][water, :2], end["x"][body, :2], body_cells(start["x"][body, :2])) == 0
+    assert end["x"][skin, 1].min() > end["x"][body & ~skin, 1].max() - 0.005    # the skin stays on top
+    assert end.variables["emech"] <= start.variables["emech"]
