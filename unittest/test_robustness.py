@@ -162,3 +162,21 @@ def test_bad_setup(case, message):
         cmds = [c.replace("extra/bond/per/atom 18", "extra/bond/per/atom 4") for c in cmds]
     res = harness.run("plain", cmds)
     assert res.error is not None and message in res.error, res.error
+
+
+@pytest.mark.parametrize("style, message", [
+    ("pair_style sphlsm/fluid", "Pair style sphlsm/fluid is the plain form, but Kokkos is on: use sphlsm/fluid/kk"),
+    ("bond_style sphlsm/spring", "Bond style sphlsm/spring is the plain form, but Kokkos is on: use sphlsm/spring/kk"),
+    ("fix solid", "Fix sphlsm/solid is the plain form, but Kokkos is on: use sphlsm/solid/kk"),
+    ("fix iface", "Fix sphlsm/interface is the plain form, but Kokkos is on: use sphlsm/interface/kk"),
+    ("fix sph", "Fix sphlsm/integrate is the plain form, but Kokkos is on: use sphlsm/integrate/kk"),
+])
+def test_plain_style_in_a_kokkos_run(style, message):
+    """The plain form of a style in a run with Kokkos on ends with an error
+    naming the /kk form, not a crash (it crashed: a segmentation fault in the
+    plain bond style's compute under Kokkos' Verlet, not traced further; and
+    a plain property/atom fix realloc()ed Kokkos' arrays)."""
+    cmds = closed_box(steps=2, integrate="cfl 0.2 subcycle yes")
+    at = next(i for i, c in enumerate(cmds) if c.startswith(style))
+    res = harness.run("kk", [*cmds[:at], "suffix off", cmds[at], "suffix on", *cmds[at + 1:]])
+    assert res.error is not None and message in res.error, res.error

@@ -13,6 +13,7 @@
 
 #include "fix_sphlsm_integrate.h"
 
+#include "sphlsm_style.h"
 #include "atom.h"
 #include "bond.h"
 #include "comm.h"
@@ -117,8 +118,9 @@ FixSPHLSMIntegrate::~FixSPHLSMIntegrate()
 void FixSPHLSMIntegrate::post_constructor()
 {
   id_state = std::string("SPHLSM_STATE_") + id;
-  modify->add_fix(fmt::format(
-      "{} all property/atom d_sphlsm_rho_n d2_sphlsm_v_n 3 d2_sphlsm_dx 3 d2_sphlsm_x0 3 ghost no", id_state));
+  // the Kokkos form of property/atom whenever Kokkos is on: the plain one cannot grow Kokkos' per-atom arrays
+  modify->add_fix(fmt::format("{} all {} d_sphlsm_rho_n d2_sphlsm_v_n 3 d2_sphlsm_dx 3 d2_sphlsm_x0 3 ghost no",
+                              id_state, lmp->kokkos ? "property/atom/kk" : "property/atom"));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -132,6 +134,7 @@ int FixSPHLSMIntegrate::setmask()
 
 void FixSPHLSMIntegrate::init()
 {
+  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/integrate");
   pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
   if (!pair) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
   pair->set_xsph(epsilon_xsph > 0.0);    // the pair sums XSPH only if it is used

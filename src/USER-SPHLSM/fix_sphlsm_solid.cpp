@@ -11,6 +11,7 @@
 
 #include "fix_sphlsm_solid.h"
 
+#include "sphlsm_style.h"
 #include "atom.h"
 #include "bond_sphlsm_spring.h"
 #include "citeme.h"
@@ -180,7 +181,9 @@ void FixSPHLSMSolid::post_constructor()
     return;
   }
   id_cellfix = std::string("SPHLSM_CELL_") + id;
-  modify->add_fix(fmt::format("{} all property/atom i2_{} {} ghost no", id_cellfix, BondSPHLSMSpring::CELL_PROPERTY, ncols));
+  // the Kokkos form of property/atom whenever Kokkos is on: the plain one cannot grow Kokkos' per-atom arrays
+  modify->add_fix(fmt::format("{} all {} i2_{} {} ghost no", id_cellfix, lmp->kokkos ? "property/atom/kk" : "property/atom",
+                              BondSPHLSMSpring::CELL_PROPERTY, ncols));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -196,6 +199,7 @@ int FixSPHLSMSolid::setmask()
 
 void FixSPHLSMSolid::init()
 {
+  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/solid");
   spring = dynamic_cast<BondSPHLSMSpring *>(force->bond);
   if (!spring) error->all(FLERR, "Fix sphlsm/solid requires bond_style sphlsm/spring");
   if (lumped_mass && !atom->rmass_flag)
