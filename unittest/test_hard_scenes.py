@@ -184,3 +184,24 @@ def test_thin_skin_layer(mode):
     assert inside(end["x"][water, :2], end["x"][body, :2], body_cells(start["x"][body, :2])) == 0
     assert end["x"][skin, 1].min() > end["x"][body & ~skin, 1].max() - 0.005    # the skin stays on top
     assert end.variables["emech"] <= start.variables["emech"]
+
+
+# ---------------------------------------------------------------------------
+# Aluminium under a water column (examples/plate, the coupling issue's plate)
+# shortened: dp = 0.025 m (3 rows through the plate), 0.05 s, 200 elastic
+# sub-steps per fluid step.  Asserts stability only (no atom lost, nothing
+# NaN, mass exact, density within 5 %, no fluid below the plate's top row):
+# its deflection at this resolution and time is not the validation's
+# (`tools/devenv validate plate2d`).
+
+def test_aluminium_plate_under_water(mode, tmp_path):
+    if mode == "mpi":
+        pytest.skip("the example drivers run on one rank")
+    proc = subprocess.run([sys.executable, str(ROOT / "examples/plate/plate.py"), "--dp", "0.025", "--tend", "0.05",
+                           "--window", "0.025", "0.05", "--mode", mode, "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+    m = {x["name"]: x for x in json.loads((tmp_path / "summary.json").read_text())["metrics"]}
+    assert m["stable"]["value"] == 1.0 and m["mass_dev"]["value"] == 0.0
+    assert m["rho_dev"]["value"] <= 0.05 and m["fluid_below_plate"]["value"] == 0
+    assert "200 sub-steps" in proc.stdout
