@@ -180,3 +180,12 @@ def test_plain_style_in_a_kokkos_run(style, message):
     at = next(i for i, c in enumerate(cmds) if c.startswith(style))
     res = harness.run("kk", [*cmds[:at], "suffix off", cmds[at], "suffix on", *cmds[at + 1:]])
     assert res.error is not None and message in res.error, res.error
+
+
+def test_special_bonds_that_drop_pairs():
+    """special_bonds with a 0 weight would take bonded pairs out of the pair
+    list (a clamp joined to its body loses their SPH interaction): an error."""
+    cmds = closed_box(steps=0)
+    cmds = [c for c in cmds if c != "special_bonds lj/coul 1 1 1"]    # left at 0 1 1 after create_bonds
+    res = harness.run("plain", cmds)
+    assert res.error is not None and "special_bonds lj weight 0 for 1-2 neighbours drops bonded pairs" in res.error

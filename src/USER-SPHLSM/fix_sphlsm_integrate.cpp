@@ -148,6 +148,13 @@ void FixSPHLSMIntegrate::init()
   ix0 = atom->find_custom("sphlsm_x0", flag, cols);
   if (irho < 0) error->all(FLERR, "Fix sphlsm/integrate requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
   if (irho_n < 0 || iv_n < 0 || idx < 0 || ix0 < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  // special_bonds weight 0 takes bonded pairs out of the pair list: a lattice's clamps (boundary particles
+  // joined to the body) would lose their SPH interaction with it, and fix sphlsm/interface would not see them
+  if (atom->molecular != Atom::ATOMIC && atom->nbonds > 0)
+    for (int k = 1; k <= 3; k++)
+      if (force->special_lj[k] == 0.0)
+        error->all(FLERR, "Fix sphlsm/integrate: special_bonds lj weight 0 for 1-{} neighbours drops bonded pairs from "
+                   "the SPH pair list; set 'special_bonds lj/coul 1 1 1' after create_bonds", k + 1);
   rotbit = 0;
   if (!rot_group.empty()) {
     const int igroup = group->find(rot_group);
