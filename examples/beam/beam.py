@@ -47,14 +47,14 @@ def first_mode(E, rho=RHO, length=LENGTH, h=H):
     return 1.875104 ** 2 * math.sqrt(E * h ** 4 / 12.0 / (rho * h * h * length ** 4))
 
 
-def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0, dim=3):
+def run_beam(N, E, model="cell", protocol="dynamic", tend=3.0, mode="plain", zeta=0.0, dim=3, precision="double"):
     from sphlsm.run import instance
     omega = first_mode(E)
     nparticles = N ** (dim - 1) * (round(LENGTH * (N - 1) / H) + 1)
     gamma = 2.0 * omega * RHO * LENGTH * H ** (dim - 1) / nparticles if protocol == "relax" else 0.0
     lmp = instance(mode, extra=["-var", "N", str(N), "-var", "E", repr(E), "-var", "model", model,
                                 "-var", "tramp", "2.0" if protocol == "dynamic" else "0",
-                                "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta)])
+                                "-var", "gamma", repr(gamma), "-var", "zeta", repr(zeta), "-var", "prec", precision])
     lmp.file(str(HERE / ("in.beam" if dim == 3 else "in.beam2d")))
     t0 = time.perf_counter()
     steps, history, tip, converged, failure, energy_drift = 0, [], None, None, None, None
@@ -153,6 +153,8 @@ def main(argv=None):
     ap.add_argument("--paper-max-N", type=int, default=None,
                     help="skip the paper model above this resolution (its time step is ~5x smaller)")
     ap.add_argument("--tend", type=float, default=3.0)
+    ap.add_argument("--precision", default="double", choices=["double", "float", "kahan"],
+                    help="force accumulation of the bond style (kahan: float with compensated summation)")
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--moduli", action="store_true", help="also measure E_eff and nu_eff of each model")
     ap.add_argument("--plots", action="store_true")
@@ -169,7 +171,8 @@ def main(argv=None):
                     continue
                 protocol = a.protocol if a.protocol != "auto" else ("dynamic" if N <= 6 and model == "cell" else "relax")
                 zeta = a.paper_zeta if model == "paper" else a.zeta
-                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta, dim=a.dim)
+                r = run_beam(N, E, model=model, protocol=protocol, tend=a.tend, mode=a.mode, zeta=zeta, dim=a.dim,
+                             precision=a.precision)
                 r["reference"] = timoshenko(E=E, dim=a.dim)
                 r["error"] = r["tip"] / r["reference"] - 1.0 if r["tip"] is not None else None
                 runs.append(r)

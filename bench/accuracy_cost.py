@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+"""What accuracy costs in time: every validation case over resolutions and
+options, error against its reference beside wall time, written as a report.
+
+    python3 bench/accuracy_cost.py [--quick] [--out DIR] [--report FILE] [--mode plain|kk]
+
+Each point runs a validation example (examples/*/*.py) as its own process
+with the settings of the point, reads the summary.json it writes (error,
+particles, steps) and measures its wall time and peak memory (the child's
+maximum resident set).  The report (default doc/accuracy-cost.md) has a
+table per case, its Pareto front (the points no other point beats in both
+error and time), the cheapest point that reaches 1 %, 5 % and 10 %, and the
+observed order of convergence with resolution (the slope of log error
+against log spacing over the resolution sweep); one PNG per case plots error
+against wall time, each point labelled.  Cases without a stored reference
+(the 3-D dam break's probes, the gate's displacements) report cost only.
+
+--quick runs a few small points per case (minutes; CI tests that the report
+has every case with finite numbers); the full sweep takes hours here.  Times
+are on a shared 2-core machine: read ratios, not digits.
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def beam_error(s, point):
+    m = [x for x in s["metrics"] if x["name"].startswith("tip_cell")]
+    return abs(m[0]["error"])
+
+
+def max_error(prefix):
+    return lambda s, point: max(abs(x["error"]) for x in s["metrics"] if x["name"].startswith(prefix))
+
+
+def mean_error(prefix):
+    def f(s, point):
+        e = [abs(x["error"]) for x in s["metrics"] if x["name"].startswith(prefix)]
+        return sum(e) / len(e)
+    return f
+
+
+def boxdrop_error(s, point):
+    """Height error as a fraction of the box side (the summary gives it in spacings dp)."""
+    m = [x for x in s["metrics"] if x["name"].startswith("height_")][0]
+    return abs(m["error"]) * point["h"] / point.get("a", 0.2)
+
+
+def no_reference(s, point):
+    return None
+
+
+def P(label, args, h, **extra):
+    return dict(label=label, args=args, h=h, **extra)
+
+
+# case: (script, what the error is, error(summary, point), quick points, full points); h: the spacing
+CASES = {
+    "beam": ("examples/beam/beam.py", "|tip deflection / Timoshenko - 1|, cell model, E = 10 MPa", beam_error,
+             [P(f"N={n} {p}", ["--N", str(n), "--protocol", "relax", "--precision", p], 0.1 / (n - 1))
+              for n, p in ((4, "double"), (6, "double"), (4, "float"), (4, "kahan"))],
+             [P(f"N={n} {p}", ["--N", str(n), "--protocol", "relax", "--precision", p], 0.1 / (n - 1))
+              for n in (4, 6, 8, 10, 12) for p in ("double", "float", "kahan")]),
+    "hydrostatic": ("examples/hydrostatic/hydrostatic.py", "L2 error of the pressure profile", max_error("pressure_l2"),
+                    [P("dp=0.0625", ["--dp", "0.0625", "--tend", "0.5"], 0.0625), P("dp=0.05", ["--dp", "0.05", "--tend", "0.5"], 0.05)],
+                    [P(f"dp={d}", ["--dp", str(d)], d) for d in (0.0625, 0.05, 0.025)]),
+    "poiseuille": ("examples/poiseuille/poiseuille.py", "largest L2 error of the velocity profile over time",
+                   max_error("velocity_l2"),
+                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20)],
+                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20, 40, 80)]),
+    "dambreak2d": ("examples/dambreak2d/dambreak2d.py", "mean |Z / Martin & Moyce - 1| over the 13 points",
+                   mean_error("front_"),
+                   [P("n=10", ["--n", "10"], 0.01), P("n=20", ["--n", "20"], 0.005),
+                    P("n=10 laminar", ["--n", "10", "--viscosity", "laminar 1e-6"], 0.01, option=True),
+                    P("n=10 no XSPH", ["--n", "10", "--xsph", "0"], 0.01, option=True),
+                    P("n=10 no delta", ["--n", "10", "--delta", "0"], 0.01, option=True),
+                    P("n=10 cubic", ["--n", "10", "--kernel", "cubic"], 0.01, option=True)],
+                   [P(f"n={n}", ["--n", str(n)], 0.1 / n) for n in (10, 20, 40, 80)]
+                   + [P(f"n=20 {lab}", ["--n", "20", *arg], 0.005, option=True)
+                      for lab, arg in (("laminar", ["--viscosity", "laminar 1e-6"]), ("no XSPH", ["--xsph", "0"]),
+                                       ("no delta", ["--delta", "0"]), ("cubic", ["--kernel", "cubic"]))]),
+    "dambreak3d": ("examples/dambreak3d/dambreak3d.py", "no stored reference: cost only", no_reference,
+                   [P("dp=0.08 0.2 s", ["--dp", "0.08", "--tend", "0.2"], 0.08)],
+                   [P(f"dp={d}", ["--dp", str(d), "--tend", "2.0"], d) for d in (0.08, 0.04)]),
+    "boxdrop2d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (rho_s = 500)", boxdrop_error,
+                  [P("dp=0.02 a=0.1", ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6",
+                                       "--average", "0.3", "--rhos", "500"], 0.02, a=0.1)],
+                  [P(f"dp={d}", ["--dp", str(d), "--tend", "4.0", "--rhos", "500"], d) for d in (0.02, 0.01)]),
+    "plate2d": ("examples/plate/plate.py", "|mean mid-span deflection / thin plate - 1|",
+                max_error("deflection_thin_plate"),
+                [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],
+                [P(f"dp={d}", ["--dp", str(d), "--tend", "0.5"], d) for d in (0.025, 0.0125, 0.01)]),
+    "gate2d": ("examples/gate/gate.py", "no stored experimental series: cost only", no_reference,
+               [P("0.02 s", ["--tend", "0.02"], 0.001)],
+               [P("0.4 s", ["--tend", "0.4"], 0.001)]),
+}
+
+
+def run_point(script, point, mode):
+    """Run one point; returns its row (error, wall, particles, steps, memory) or the failure."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, str(ROOT / script), *point["args"], "--mode", mode, "--out", tmp]
+        env = dict(os.environ, OMP_NUM_THREADS="2" if mode == "kk" else "1")
+        errfile = Path(tmp) / "stderr.txt"
+        t0 = time.perf_counter()
+        with open(errfile, "w") as err:    # no pipes: wait4 must not wait on a child blocked writing
+            proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, env=env)
+            _, status, usage = os.wait4(proc.pid, 0)    # the child's own peak memory
+            proc.returncode = status
+        wall = time.perf_counter() - t0
+        err_text = errfile.read_text()
+        summary = Path(tmp) / "summary.json"
+        if status != 0 or not summary.exists():
+            return {"label": point["label"], "failed": err_text.strip().splitlines()[-1:] or ["exit " + str(status)]}
+        s = json.loads(summary.read_text())
+    return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
+            "error": CASES_ERROR[script](s, point), "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
+            "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
+            "peak_MiB": usage.ru_maxrss / 1024.0}
+
+
+CASES_ERROR = {c[0]: c[2] for c in CASES.values()}
+
+
+def pareto(rows):
+    """Points with an error that no cheaper point reaches."""
+    ok = sorted((r for r in rows if r.get("error") is not None), key=lambda r: r["wall_s"])
+    front, best = [], math.inf
+    for r in ok:
+        if r["error"] < best:
+            front.append(r["label"])
+            best = r["error"]
+    return front
+
+
+def convergence_order(rows):
+    """Slope of log error against log spacing over the resolution points (not the option variants)."""
+    pts = [(math.log(r["h"]), math.log(r["error"])) for r in rows
+           if not r["option"] and r.get("error") and r["error"] > 0]
+    hs = {p[0] for p in pts}
+    if len(hs) < 2:
+        return None
+    n = len(pts)
+    mx, my = sum(p[0] for p in pts) / n, sum(p[1] for p in pts) / n
+    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+
+
+def cheapest(rows, target):
+    ok = [r for r in rows if r.get("error") is not None and r["error"] <= target]
+    return min(ok, key=lambda r: r["wall_s"])["label"] if ok else None
+
+
+def fmt(x, spec):
+    return "-" if x is None else format(x, spec)
+
+
+def report(results, quick, mode, path, plots):
+    lines = ["# What accuracy costs in time", "",
+             f"`python3 bench/accuracy_cost.py{' --quick' if quick else ''} --mode {mode}` wrote this "
+             f"({time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, shared machine: read ratios, not digits).  "
+             "Each point is one run of the validation example with the settings of its label; the error is the "
+             "case's measure against its reference, the time the whole run's wall time, the memory the run's peak "
+             "resident set.  Front: the points no cheaper point beats in error.  Order: the slope of log error "
+             "against log spacing over the resolution points."
+             + (" **Quick mode**: small points, for the form of the report; the full sweep gives the numbers "
+                "to use." if quick else ""), ""]
+    for name, res in results.items():
+        script, measure = CASES[name][0], CASES[name][1]
+        rows = res["rows"]
+        good = [r for r in rows if "failed" not in r]
+        order = convergence_order(good)
+        front = pareto(good)
+        lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.", "",
+                  "| settings | error | wall (s) | particles | steps | particle-steps/s | peak MiB | front |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in rows:
+            if "failed" in r:
+                lines.append(f"| {r['label']} | failed: {' '.join(r['failed'])[:80]} | | | | | | |")
+                continue
+            lines.append(f"| {r['label']} | {fmt(None if r['error'] is None else 100 * r['error'], '.3g')}"
+                         f"{'' if r['error'] is None else ' %'} | {r['wall_s']:.1f} | {r['particles']} | {r['steps']} | "
+                         f"{fmt(r['particle_steps_per_s'], '.3g')} | {r['peak_MiB']:.0f} | "
+                         f"{'yes' if r['label'] in front else ''} |")
+        if any(r.get("error") is not None for r in good):
+            lines += ["", f"Observed order of convergence: {fmt(order, '.2f')}.  Cheapest point reaching "
+                      + ", ".join(f"{int(100 * t)} %: {cheapest(good, t) or 'none'}" for t in (0.01, 0.05, 0.10)) + "."]
+        if plots and any(r.get("error") for r in good):
+            lines += ["", f"![{name}: error against wall time](img/accuracy-cost-{name}.png)"]
+        lines.append("")
+    Path(path).write_text("\n".join(lines))
+
+
+def plot(results, folder):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    for name, res in results.items():
+        good = [r for r in res["rows"] if r.get("error") is not None and r["error"] > 0]
+        if not good:
+            continue
+        fig, ax = plt.subplots(figsize=(5, 3.6))
+        front = set(pareto(good))
+        for r in good:
+            ax.loglog(r["wall_s"], 100 * r["error"], "o", color="C1" if r["label"] in front else "C0")
+            ax.annotate(r["label"], (r["wall_s"], 100 * r["error"]), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel("error (%)")
+        ax.set_title(f"{name}: front in orange", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(Path(folder) / f"accuracy-cost-{name}.png", dpi=110)
+        plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
+    ap.add_argument("--out", help="folder for accuracy_cost.json and the plots (default: beside the report)")
+    ap.add_argument("--report", default=str(ROOT / "doc/accuracy-cost.md"))
+    ap.add_argument("--no-plots", action="store_true")
+    a = ap.parse_args(argv)
+    results = {}
+    for name in a.cases:
+        script, _, _, quick, full = CASES[name]
+        rows = []
+        for point in (quick if a.quick else full):
+            rows.append(run_point(script, point, a.mode))
+            r = rows[-1]
+            print(f"{name:12s} {r['label']:22s} " + (f"failed: {r['failed']}" if "failed" in r else
+                  f"error {fmt(None if r['error'] is None else 100 * r['error'], '8.3g')} %  "
+                  f"{r['wall_s']:7.1f} s  {r['particles']} particles"), flush=True)
+        results[name] = {"rows": rows}
+    out = Path(a.out) if a.out else Path(a.report).parent
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "accuracy_cost.json").write_text(json.dumps({"quick": a.quick, "mode": a.mode, "cases": results}, indent=2))
+    if not a.no_plots:
+        img = Path(a.report).parent / "img"
+        img.mkdir(parents=True, exist_ok=True)
+        plot(results, img)
+    report(results, a.quick, a.mode, a.report, not a.no_plots)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

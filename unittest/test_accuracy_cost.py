@@ -1,0 +1,46 @@
+"""bench/accuracy_cost.py --quick (issue #7): the report has a table for every
+validation case, every point ran, the numbers are finite, and the summary
+lines (order of convergence, cheapest settings per error target) are there."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+
+import accuracy_cost  # noqa: E402
+
+
+def test_quick_report(tmp_path):
+    report = tmp_path / "accuracy-cost.md"
+    proc = subprocess.run([sys.executable, str(ROOT / "bench/accuracy_cost.py"), "--quick", "--report", str(report),
+                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    data = json.loads((tmp_path / "accuracy_cost.json").read_text())
+    assert set(data["cases"]) == set(accuracy_cost.CASES)
+    text = report.read_text()
+    for name, case in accuracy_cost.CASES.items():
+        assert f"## {name} (`{case[0]}`)" in text
+        rows = data["cases"][name]["rows"]
+        assert len(rows) == len(case[3])
+        for r in rows:
+            assert "failed" not in r, (name, r)
+            assert r["wall_s"] > 0 and r["particles"] > 0 and r["steps"] > 0 and r["peak_MiB"] > 0
+            assert r["error"] is None or math.isfinite(r["error"])
+        if case[2] is not accuracy_cost.no_reference:
+            assert all(r["error"] is not None for r in rows)
+            assert f"Cheapest point reaching 1 %:" in text.split(f"## {name} ")[1].split("\n## ")[0]
+        assert (tmp_path / "img" / f"accuracy-cost-{name}.png").exists() or case[2] is accuracy_cost.no_reference
+
+
+def test_front_and_order():
+    rows = [{"label": "a", "h": 0.1, "option": False, "error": 0.1, "wall_s": 1.0},
+            {"label": "b", "h": 0.05, "option": False, "error": 0.025, "wall_s": 4.0},
+            {"label": "c", "h": 0.05, "option": True, "error": 0.2, "wall_s": 5.0},
+            {"label": "d", "h": 0.025, "option": False, "error": 0.00625, "wall_s": 16.0}]
+    assert accuracy_cost.pareto(rows) == ["a", "b", "d"]
+    assert accuracy_cost.convergence_order(rows) == __import__("pytest").approx(2.0, rel=1e-12)
+    assert accuracy_cost.cheapest(rows, 0.05) == "b" and accuracy_cost.cheapest(rows, 0.001) is None
