@@ -70,6 +70,10 @@ CASES = {
               for n, p in ((4, "double"), (6, "double"), (4, "float"), (4, "kahan"))],
              [P(f"N={n} {p}", ["--N", str(n), "--protocol", "relax", "--precision", p], 0.1 / (n - 1))
               for n in (4, 6, 8, 10, 12) for p in ("double", "float", "kahan")]),
+    "beam2d": ("examples/beam/beam.py", "|tip deflection / Timoshenko - 1|, 2-D plane strain, cell model", beam_error,
+               [P(f"N={n}", ["--dim", "2", "--N", str(n), "--protocol", "relax"], 0.1 / (n - 1)) for n in (6, 8)],
+               [P(f"N={n}", ["--dim", "2", "--N", str(n), "--protocol", "relax"], 0.1 / (n - 1))
+                for n in (6, 8, 10, 12, 16)]),
     "hydrostatic": ("examples/hydrostatic/hydrostatic.py", "L2 error of the pressure profile", max_error("pressure_l2"),
                     [P("dp=0.0625", ["--dp", "0.0625", "--tend", "0.5"], 0.0625), P("dp=0.05", ["--dp", "0.05", "--tend", "0.5"], 0.05)],
                     [P(f"dp={d}", ["--dp", str(d)], d) for d in (0.0625, 0.05, 0.025)]),
@@ -95,6 +99,12 @@ CASES = {
                   [P("dp=0.02 a=0.1", ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6",
                                        "--average", "0.3", "--rhos", "500"], 0.02, a=0.1)],
                   [P(f"dp={d}", ["--dp", str(d), "--tend", "4.0", "--rhos", "500"], d) for d in (0.02, 0.01)]),
+    "boxdrop3d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (3-D, rho_s = 500)",
+                  boxdrop_error,
+                  [P("dp=0.05 0.3 s", ["--dim", "3", "--dp", "0.05", "--tend", "0.3", "--average", "0.1", "--rhos", "500"],
+                     0.05)],
+                  [P(f"dp={d}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average", "1.2", "--rhos", "500"], d)
+                   for d in (0.05, 0.025)]),
     "plate2d": ("examples/plate/plate.py", "|mean mid-span deflection / thin plate - 1|",
                 max_error("deflection_thin_plate"),
                 [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],
@@ -105,8 +115,9 @@ CASES = {
 }
 
 
-def run_point(script, point, mode):
-    """Run one point; returns its row (error, wall, particles, steps, memory) or the failure."""
+def run_point(name, point, mode):
+    """Run one point of case `name`; returns its row (error, wall, particles, steps, memory) or the failure."""
+    script, _, error = CASES[name][:3]
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, str(ROOT / script), *point["args"], "--mode", mode, "--out", tmp]
         env = dict(os.environ, OMP_NUM_THREADS="2" if mode == "kk" else "1")
@@ -123,12 +134,10 @@ def run_point(script, point, mode):
             return {"label": point["label"], "failed": err_text.strip().splitlines()[-1:] or ["exit " + str(status)]}
         s = json.loads(summary.read_text())
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
-            "error": CASES_ERROR[script](s, point), "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
+            "error": error(s, point), "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
             "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
             "peak_MiB": usage.ru_maxrss / 1024.0}
 
-
-CASES_ERROR = {c[0]: c[2] for c in CASES.values()}
 
 
 def pareto(rows):
@@ -235,7 +244,7 @@ def main(argv=None):
         script, _, _, quick, full = CASES[name]
         rows = []
         for point in (quick if a.quick else full):
-            rows.append(run_point(script, point, a.mode))
+            rows.append(run_point(name, point, a.mode))
             r = rows[-1]
             print(f"{name:12s} {r['label']:22s} " + (f"failed: {r['failed']}" if "failed" in r else
                   f"error {fmt(None if r['error'] is None else 100 * r['error'], '8.3g')} %  "
