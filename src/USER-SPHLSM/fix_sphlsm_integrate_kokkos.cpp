@@ -210,9 +210,6 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_resta
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
-  auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
-  const Rotation rot = {{rot_p[0], rot_p[1], rot_p[2]}, {rot_a[0], rot_a[1], rot_a[2]}, rot_omega, now() - rot_t0};
-  const int rbit = rotbit;
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
   auto list = d_sublist;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
