@@ -15,7 +15,6 @@
 
 #include "bond_sphlsm_spring.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -423,7 +422,6 @@ void BondSPHLSMSpring::coeff(int narg, char **arg)
 
 void BondSPHLSMSpring::init_style()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Bond style sphlsm/spring");
   check_pending = 1;
   cell_stamp = -1;
 }

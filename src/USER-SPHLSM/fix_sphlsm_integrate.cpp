@@ -13,7 +13,6 @@
 
 #include "fix_sphlsm_integrate.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "bond.h"
 #include "comm.h"
@@ -134,7 +133,6 @@ int FixSPHLSMIntegrate::setmask()
 
 void FixSPHLSMIntegrate::init()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/integrate");
   pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
   if (!pair) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
   pair->set_xsph(epsilon_xsph > 0.0);    // the pair sums XSPH only if it is used

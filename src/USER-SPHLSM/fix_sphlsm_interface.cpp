@@ -14,7 +14,6 @@
 
 #include "fix_sphlsm_interface.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "bond_sphlsm_spring.h"
 #include "comm.h"
@@ -83,7 +82,6 @@ int FixSPHLSMInterface::setmask()
 
 void FixSPHLSMInterface::init()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/interface");
   pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
   if (!pair) error->all(FLERR, "Fix sphlsm/interface requires pair_style sphlsm/fluid");
   if (!atom->rmass_flag)

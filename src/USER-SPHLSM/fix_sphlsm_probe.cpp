@@ -13,7 +13,6 @@
 
 #include "fix_sphlsm_probe.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -119,7 +118,6 @@ int FixSPHLSMProbe::setmask()
 
 void FixSPHLSMProbe::init()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/probe");
   pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
   if (!pair) error->all(FLERR, "Fix sphlsm/probe requires pair_style sphlsm/fluid");
 }

@@ -11,7 +11,6 @@
 
 #include "fix_sphlsm_solid.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "bond_sphlsm_spring.h"
 #include "citeme.h"
@@ -199,7 +198,6 @@ int FixSPHLSMSolid::setmask()
 
 void FixSPHLSMSolid::init()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Fix sphlsm/solid");
   spring = dynamic_cast<BondSPHLSMSpring *>(force->bond);
   if (!spring) error->all(FLERR, "Fix sphlsm/solid requires bond_style sphlsm/spring");
   if (lumped_mass && !atom->rmass_flag)

@@ -13,7 +13,6 @@
 
 #include "pair_sphlsm_fluid.h"
 
-#include "sphlsm_style.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -380,7 +379,6 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
 
 void PairSPHLSMFluid::init_style()
 {
-  SPHLSM_NS::require_kokkos_form(lmp, kokkosable, "Pair style sphlsm/fluid");
   int flag, cols;
   irho = atom->find_custom("rho", flag, cols);
   if (irho < 0 || flag != 1 || cols != 0)

@@ -25,35 +25,42 @@
 #include "pair_sphlsm_fluid_kokkos.h"
 #endif
 
+#include <string>
+
 using namespace LAMMPS_NS;
 
 namespace {
 
-// A /kk style in a run without Kokkos would touch views that do not exist.
-void require_kokkos(LAMMPS *lmp, bool kokkos_style, const char *name)
+// The form must match the run: a /kk style in a run without Kokkos would touch views that do not exist;
+// the plain form in a run with Kokkos on would work on arrays and topology lists Kokkos owns (it crashed).
+void require_form(LAMMPS *lmp, bool kokkos_style, const char *kind, const std::string &name)
 {
   if (kokkos_style && !lmp->kokkos)
-    lmp->error->all(FLERR, "Style {} needs Kokkos: start LAMMPS with '-k on' (and '-sf kk'), or use the plain style", name);
+    lmp->error->all(FLERR, "{} {} needs Kokkos: start LAMMPS with '-k on' (and '-sf kk'), or use the plain style", kind,
+                    name);
+  if (!kokkos_style && lmp->kokkos)
+    lmp->error->all(FLERR, "{} {} is the plain form, but Kokkos is on: use {}/kk ('-sf kk' on the command line, or "
+                    "'suffix kk' before it), or run without '-k on'", kind, name, name);
 }
 
 template <class T, bool KK> void *bond_creator(void *ptr)
 {
   auto *lmp = static_cast<LAMMPS *>(ptr);
-  require_kokkos(lmp, KK, "bond_style sphlsm/spring/kk");
+  require_form(lmp, KK, "Bond style", KK ? "sphlsm/spring/kk" : "sphlsm/spring");
   return new T(lmp);
 }
 
 template <class T, bool KK> void *pair_creator(void *ptr)
 {
   auto *lmp = static_cast<LAMMPS *>(ptr);
-  require_kokkos(lmp, KK, "pair_style sphlsm/fluid/kk");
+  require_form(lmp, KK, "Pair style", KK ? "sphlsm/fluid/kk" : "sphlsm/fluid");
   return new T(lmp);
 }
 
 template <class T, bool KK> void *fix_creator(void *ptr, int narg, char **arg)
 {
   auto *lmp = static_cast<LAMMPS *>(ptr);
-  require_kokkos(lmp, KK, "fix sphlsm/solid/kk");
+  require_form(lmp, KK, "Fix", narg > 2 ? arg[2] : "sphlsm");    // arg[2]: the style as given
   return new T(lmp, narg, arg);
 }
 
