@@ -241,7 +241,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     results = {}
     for name in a.cases:
-        script, _, _, quick, full = CASES[name]
+        quick, full = CASES[name][3:]
         rows = []
         for point in (quick if a.quick else full):
             rows.append(run_point(name, point, a.mode))

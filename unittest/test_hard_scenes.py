@@ -69,7 +69,6 @@ BLADE_STEPS = 3000
 
 
 def blade_scene(steps=BLADE_STEPS):
-    import harness.coupled as hc
     dp, c0 = 0.01, 300.0
     h = 1.2 * 2 ** 0.5 * dp
     return [

@@ -586,12 +586,13 @@ void FixSPHLSMIntegrate::setup_rotation()
 {
   double **x = atom->x, **v = atom->v, **x0 = atom->darray[ix0];
   const int *amask = atom->mask;
-  if (rot_t0 < 0.0) {
-    rot_t0 = now();
-    for (int i = 0; i < atom->nlocal; i++)
-      if (amask[i] & rotbit)
-        for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
+  const bool origin = rot_t0 < 0.0;
+  if (origin) rot_t0 = now();
+  const double t = now() - rot_t0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(amask[i] & rotbit)) continue;
+    if (origin)
+      for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
+    phys::rotate_about(rot_p, rot_a, rot_omega, t, x0[i], x[i], v[i]);
   }
-  for (int i = 0; i < atom->nlocal; i++)
-    if (amask[i] & rotbit) phys::rotate_about(rot_p, rot_a, rot_omega, now() - rot_t0, x0[i], x[i], v[i]);
 }
