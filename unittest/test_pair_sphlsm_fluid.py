@@ -129,6 +129,10 @@ def test_modes_agree(mode, box_plain):
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 repulsion 30 0.03"),
      "repulsion range r0 must be > 0 and at most the kernel support 2h = 0.024"),
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 repulsion 30"), "Expected floating point parameter instead of 'viscosity'"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 ambient 0"), "ambient pressure must be > 0"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 ambient 1e6"),
+     "ambient pressure 1e+06 must be below the Tait constant B = c0^2 rho0 / gamma = 57142.9: raise c0"),
+    (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 boundary ambient 1e4"), "ambient is for fluid types"),
 ])
 def test_bad_input(change, message):
     cmds, _ = two_particles("laminar 1e-3")
@@ -190,3 +194,30 @@ def test_wall_repulsion(mode, wall):
     assert np.linalg.norm(rep) > (50 if wall else -1)    # a strong push at r = 0.78 r0 (96 N)
     assert forces[1][0] - forces[0][0] == pytest.approx(rep, rel=1e-9, abs=1e-12)
     assert forces[1][1] - forces[0][1] == pytest.approx(-rep, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("ambient", [None, 2.0e4])
+def test_cavitation_floor(mode, ambient):
+    """'ambient Pa': a fluid cannot be pulled below P = -Pa.  A free block
+    stretched by the velocity field v = k (x - centre) (its density falls by
+    continuity) keeps every density at or above rho_min = rho0 (1 - Pa/B)^(1/7),
+    where P = -Pa, and reaches it; without ambient it falls below."""
+    B = C0 ** 2 * RHO0 / GAMMA
+    cmds = [c.replace("boundary f f f", "boundary m m m")
+            for c in fluid.box((8, 8, 8), DP, periodic=False, c0=C0, viscosity="none")]
+    cmds += ["velocity all set v_vx v_vy v_vz units box"]
+    if ambient:
+        cmds = [c.replace(f"pair_coeff * * {RHO0} {C0}", f"pair_coeff * * {RHO0} {C0} ambient {ambient}") for c in cmds]
+    k = 100.0
+    cmds = cmds[:-1] + [f"variable vx atom {k}*(x-0.04)", f"variable vy atom {k}*(y-0.04)",
+                        f"variable vz atom {k}*(z-0.04)", cmds[-1],
+                        "fix sph all sphlsm/integrate dt 1e-5 xsph 0",
+                        "compute r all property/atom d_rho", "compute rmin all reduce min c_r",
+                        "variable rmin equal c_rmin", "thermo_style custom step c_rmin", "run 100"]
+    res = harness.run(mode, cmds, variables=["rmin"]).check()
+    floor = RHO0 * (1 - ambient / B) ** (1 / GAMMA) if ambient else None
+    if ambient:
+        assert res.variables["rmin"] == pytest.approx(floor, rel=1e-12)
+        assert tait(floor) == pytest.approx(-ambient, rel=1e-10)
+    else:
+        assert res.variables["rmin"] < RHO0 * (1 - 2.0e4 / B) ** (1 / GAMMA) - 1.0    # well below that floor

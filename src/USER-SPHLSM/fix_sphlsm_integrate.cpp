@@ -263,8 +263,8 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
       if (has_rho) rho[i] += 0.5 * dt * pair->drho[i];
     } else if (has_rho)
       rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
+    if (has_rho) rho[i] = phys::sph_density_floor(rho[i], pair->density_floor(t));
     if (pair->is_boundary(t)) {    // fixed, or rotated (the rotate keyword)
-      rho[i] = phys::sph_boundary_density(rho[i], pair->rest_density(t));
       if (amask[i] & rotbit) phys::rotate_about(rot_p, rot_a, rot_omega, tnow - rot_t0, x0[i], x[i], v[i]);
       continue;
     }

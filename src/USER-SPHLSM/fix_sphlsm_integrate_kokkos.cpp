@@ -96,8 +96,8 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
       if (has_rho) dvector(ir, i) += 0.5 * dt * drho(i);
     } else if (has_rho)
       dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
+    if (has_rho) dvector(ir, i) = phys::sph_density_floor(double(dvector(ir, i)), p.rho_floor);
     if (p.role == phys::ROLE_BOUNDARY) {    // fixed, or rotated (the rotate keyword)
-      dvector(ir, i) = phys::sph_boundary_density(double(dvector(ir, i)), p.rho0);
       if (mask(i) & rbit) {
         const double r0[3] = {x0(i, 0), x0(i, 1), x0(i, 2)};
         double r[3], w[3];

@@ -32,8 +32,8 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), roles(nullptr), irho(-1), nmax(0), prho2(nullptr),
-    comm_phase(0)
+    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
+    irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0};
@@ -57,6 +57,8 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(gamma);
     memory->destroy(mass_scale);
     memory->destroy(fixed_mass);
+    memory->destroy(ambient);
+    memory->destroy(rho_floor);
     memory->destroy(roles);
   }
   memory->destroy(drho);
@@ -286,11 +288,13 @@ void PairSPHLSMFluid::allocate()
   memory->create(gamma, n, "pair:gamma");
   memory->create(mass_scale, n, "pair:mass_scale");
   memory->create(fixed_mass, n, "pair:fixed_mass");
+  memory->create(ambient, n, "pair:ambient");
+  memory->create(rho_floor, n, "pair:rho_floor");
   memory->create(roles, n, "pair:roles");
   for (int i = 0; i < n; i++) {
     roles[i] = phys::ROLE_NONE;
     mass_scale[i] = 1.0;
-    fixed_mass[i] = 0.0;
+    fixed_mass[i] = ambient[i] = rho_floor[i] = 0.0;
     rho0[i] = c0[i] = 0.0;
     gamma[i] = 7.0;
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
@@ -298,9 +302,10 @@ void PairSPHLSMFluid::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]
+   pair_coeff I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V] [ambient Pa]
      fluid, boundary or SPH-LSM type (an SPH-LSM particle of solid density
-     rho_s takes part in SPH with the mass of its volume of fluid)
+     rho_s takes part in SPH with the mass of its volume of fluid); a fluid
+     with an ambient pressure Pa cavitates rather than go below P = -Pa
    pair_coeff I J    I, J interact (also by mixing)
 ------------------------------------------------------------------------- */
 
@@ -313,12 +318,13 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   const bool props = narg > 2;
-  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0, volume_one = 0.0;
+  double rho0_one = 0.0, c0_one = 0.0, gamma_one = 7.0, scale_one = 1.0, volume_one = 0.0, ambient_one = 0.0;
   int role_one = phys::ROLE_FLUID;
   bool boundary = false, solid = false;
   if (props) {
     if (narg < 4)
-      error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V]");
+      error->all(FLERR, "Pair_coeff for sphlsm/fluid needs: I I rho0 c0 [gamma g] [boundary] [solid rho_s] [volume V] "
+                 "[ambient Pa]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
     if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
@@ -347,6 +353,13 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
           error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid volume must be > 0 (the volume a particle stands for, "
                      "e.g. L^3 of its lattice), got {}", volume_one);
         iarg += 2;
+      } else if (strcmp(arg[iarg], "ambient") == 0) {
+        if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid ambient", error);
+        ambient_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (ambient_one <= 0.0)
+          error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid ambient pressure must be > 0 (the absolute pressure "
+                     "around the fluid, e.g. 1e5 Pa at the surface of the sea), got {}", ambient_one);
+        iarg += 2;
       } else
         error->all(FLERR, iarg, "Unknown pair_coeff sphlsm/fluid keyword {}", arg[iarg]);
     }
@@ -354,6 +367,12 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
     role_one = boundary ? phys::ROLE_BOUNDARY : (solid ? phys::ROLE_SOLID : phys::ROLE_FLUID);
     if (volume_one > 0.0 && !solid)
       error->all(FLERR, "Pair_coeff sphlsm/fluid volume is for solid types: give 'solid rho_s' too");
+    if (ambient_one > 0.0 && role_one != phys::ROLE_FLUID)
+      error->all(FLERR, "Pair_coeff sphlsm/fluid ambient is for fluid types (boundary particles never go below rho0)");
+    const double tait_b = c0_one * c0_one * rho0_one / gamma_one;
+    if (ambient_one >= tait_b)
+      error->all(FLERR, "Pair_coeff sphlsm/fluid ambient pressure {:.6g} must be below the Tait constant B = c0^2 rho0 / "
+                 "gamma = {:.6g}: raise c0 or lower the ambient pressure", ambient_one, tait_b);
   }
 
   int count = 0;
@@ -367,6 +386,10 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         roles[i] = role_one;
         mass_scale[i] = scale_one;
         fixed_mass[i] = rho0_one * volume_one;
+        ambient[i] = ambient_one;
+        rho_floor[i] = role_one == phys::ROLE_BOUNDARY ? rho0_one
+                       : ambient_one > 0.0 ? phys::sph_cavitation_density(rho0_one, c0_one, gamma_one, ambient_one)
+                                           : 0.0;
       }
       setflag[i][j] = 1;
       count++;
@@ -411,6 +434,8 @@ void PairSPHLSMFluid::write_restart(FILE *fp)
     fwrite(&rho0[i], sizeof(double), 1, fp);
     fwrite(&c0[i], sizeof(double), 1, fp);
     fwrite(&gamma[i], sizeof(double), 1, fp);
+    fwrite(&ambient[i], sizeof(double), 1, fp);
+    fwrite(&rho_floor[i], sizeof(double), 1, fp);
     for (int j = i; j <= atom->ntypes; j++) fwrite(&setflag[i][j], sizeof(int), 1, fp);
   }
 }
@@ -430,6 +455,8 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
       utils::sfread(FLERR, &rho0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &ambient[i], sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &rho_floor[i], sizeof(double), 1, fp, nullptr, error);
     }
     MPI_Bcast(&roles[i], 1, MPI_INT, 0, world);
     MPI_Bcast(&mass_scale[i], 1, MPI_DOUBLE, 0, world);
@@ -437,6 +464,8 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
     MPI_Bcast(&rho0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&ambient[i], 1, MPI_DOUBLE, 0, world);
+    MPI_Bcast(&rho_floor[i], 1, MPI_DOUBLE, 0, world);
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
@@ -468,6 +497,7 @@ std::string PairSPHLSMFluid::type_coeffs(int i) const
   if (roles[i] == phys::ROLE_SOLID || mass_scale[i] != 1.0)
     extra += fmt::format(" solid {:.15g}", rho0[i] / mass_scale[i]);
   if (fixed_mass[i] > 0.0) extra += fmt::format(" volume {:.15g}", fixed_mass[i] / rho0[i]);
+  if (ambient[i] > 0.0) extra += fmt::format(" ambient {:.15g}", ambient[i]);
   return fmt::format("{:.15g} {:.15g} gamma {:.15g}{}", rho0[i], c0[i], gamma[i], extra);
 }
 

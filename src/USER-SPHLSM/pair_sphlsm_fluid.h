@@ -50,6 +50,7 @@ class PairSPHLSMFluid : public Pair {
   int is_boundary(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_BOUNDARY; }
   int is_fluid(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_FLUID; }
   double rest_density(int itype) const { return rho0[itype]; }
+  double density_floor(int itype) const { return rho_floor[itype]; }
   double smoothing_length() const { return params.h; }
   void set_xsph(int flag) { params.xsph = flag; }
   double kinematic_viscosity() const { return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0; }
@@ -65,6 +66,8 @@ class PairSPHLSMFluid : public Pair {
   double *rho0, *c0, *gamma;     // per type
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
   double *fixed_mass;            // per type: a fixed SPH mass rho0 V (pair_coeff ... volume V), 0: none
+  double *ambient;               // per type: ambient pressure (pair_coeff ... ambient Pa), 0: none
+  double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none)
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int irho;                      // index of d_rho
   int nmax;

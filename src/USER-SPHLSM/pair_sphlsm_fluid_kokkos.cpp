@@ -96,7 +96,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::init_one(i
     const int n = atom->ntypes + 1;
     d_props = Kokkos::View<TypeProps *, DeviceType>("sphlsm/fluid:props", n);
     auto h_props = Kokkos::create_mirror_view(d_props);
-    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], fixed_mass[t], roles[t]};
+    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], fixed_mass[t], rho_floor[t], roles[t]};
     Kokkos::deep_copy(d_props, h_props);
   }
   return cut;

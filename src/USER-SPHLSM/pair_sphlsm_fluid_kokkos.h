@@ -40,7 +40,7 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typedef EV_FLOAT value_type;
 
   struct TypeProps {
-    double rho0, c0, gamma, mass_scale, fixed_mass;
+    double rho0, c0, gamma, mass_scale, fixed_mass, rho_floor;
     int role;    // SPHLSM_NS::phys::SPHRole
   };
 

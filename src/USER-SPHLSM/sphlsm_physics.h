@@ -583,10 +583,20 @@ namespace phys {
     return n > T(1.0e6) ? 1000000 : int(n);
   }
 
-  /// Density of DualSPHysics' dynamic boundary particles: never below rho0 (no suction).
-  template <class T> SPHLSM_INLINE T sph_boundary_density(T rho, T rho0)
+  /// The lowest density of a type (pair_coeff ambient): a liquid whose surroundings are at the
+  /// absolute pressure Pa (P = 0 in the Tait gauge) cavitates rather than be pulled below
+  /// P = -Pa, so its density stays at or above rho_min = rho0 (1 - Pa/B)^(1/gamma), B = c0^2 rho0/gamma
+  /// (Pa < B).  Computed once per type, on the host.
+  template <class T> inline T sph_cavitation_density(T rho0, T c0, T gamma, T pa)
   {
-    return rho < rho0 ? rho0 : rho;
+    return rho0 * pow(T(1) - pa * gamma / (c0 * c0 * rho0), T(1) / gamma);
+  }
+
+  /// A density held at or above its type's floor: rho0 for DualSPHysics' dynamic boundary particles
+  /// (no suction), rho_min of sph_cavitation_density for a liquid with an ambient pressure, 0 (none) else.
+  template <class T> SPHLSM_INLINE T sph_density_floor(T rho, T floor)
+  {
+    return rho < floor ? floor : rho;
   }
 
   /// Symplectic density update of DualSPHysics' corrector:

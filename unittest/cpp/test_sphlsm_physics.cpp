@@ -228,6 +228,14 @@ int main()
   close("tait p gamma 1.4", tait_pressure(1.2, 1.0, 340.0, 1.4), 340.0 * 340.0 / 1.4 * (std::pow(1.2, 1.4) - 1), 1e-13);
   close("tait c gamma 7", tait_sound_speed(1010.0, 1000.0, 20.0, 7.0), 20.0 * std::pow(1.01, 3.0), 1e-14);
   close("tait c gamma 1.4", tait_sound_speed(1.2, 1.0, 340.0, 1.4), 340.0 * std::pow(1.2, 0.2), 1e-14);
+  // cavitation: at the floor density the Tait pressure is minus the ambient pressure
+  close("cavitation p = -Pa", tait_pressure(sph_cavitation_density(1000.0, 130.0, 7.0, 4.0e5), 1000.0, 130.0, 7.0),
+        -4.0e5, 1e-12);
+  close("cavitation gamma 1.4", tait_pressure(sph_cavitation_density(1.2, 340.0, 1.4, 5.0e4), 1.2, 340.0, 1.4), -5.0e4,
+        1e-12);
+  close("floor below", sph_density_floor(990.0, 995.0), 995.0, 0.0);
+  close("floor above", sph_density_floor(1001.0, 995.0), 1001.0, 0.0);
+  close("no floor", sph_density_floor(990.0, 0.0), 990.0, 0.0);
 
   // fluid pair: equal and opposite forces, continuity symmetric, every variant
   {
