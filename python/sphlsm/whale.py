@@ -137,20 +137,8 @@ def write_data(path, x, tissue, pairs, kind, L, masses=(1100.0, 930.0, 1000.0), 
     """A LAMMPS data file (atom_style bond) of the body: atom types 1, 3, 5 for skin, blubber and core (the
     even types 2, 4, 6 are their SPH-LSM twins for fix sphlsm/interface), bond types 1 (L) and 2 (sqrt(2) L),
     per-type masses rho L^3 (fix sphlsm/solid mass lumped replaces them)."""
+    from . import scene
     margin = box_margin if box_margin is not None else 2 * L
-    lo, hi = x.min(axis=0) - margin, x.max(axis=0) + margin
-    types = 2 * np.asarray(tissue) + 1
-    with open(path, "w") as fh:
-        fh.write("SPH-LSM minke whale (python/sphlsm/whale.py)\n\n")
-        fh.write(f"{len(x)} atoms\n{len(pairs)} bonds\n6 atom types\n2 bond types\n\n")
-        for k, a in enumerate("xyz"):
-            fh.write(f"{lo[k]:.10g} {hi[k]:.10g} {a}lo {a}hi\n")
-        fh.write("\nMasses\n\n")
-        for t in range(6):
-            fh.write(f"{t + 1} {masses[t // 2] * L ** 3:.10g}\n")
-        fh.write("\nAtoms # bond\n\n")
-        for i, (p, t) in enumerate(zip(x, types)):
-            fh.write(f"{i + 1} 1 {t} {p[0]:.10g} {p[1]:.10g} {p[2]:.10g}\n")
-        fh.write("\nBonds\n\n")
-        for k, ((i, j), b) in enumerate(zip(pairs, kind)):
-            fh.write(f"{k + 1} {b} {i + 1} {j + 1}\n")
+    scene.write_data(path, x.min(axis=0) - margin, x.max(axis=0) + margin, x, 2 * np.asarray(tissue) + 1, 6,
+                     [masses[t // 2] * L ** 3 for t in range(6)], pairs, kind, 2,
+                     "SPH-LSM minke whale (python/sphlsm/whale.py)")
