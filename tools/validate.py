@@ -60,6 +60,11 @@ CASES = {
                "examples/gate/gate.py",
                ["--tend", "0.1"],
                ["--tend", "0.4", "--plots"]),
+    "whale-turbine": ("a minke whale struck by a tidal-turbine rotor, submerged (seed Figs. 5-6): stability, "
+                      "tissues kept, contact, strains, cost",
+                      "examples/whale-turbine/whale_turbine.py",
+                      ["--quick"],
+                      ["--size", "small", "--mode", "kk", "--frames", "200"]),
 }
 
 

@@ -1,0 +1,314 @@
+#!/usr/bin/env python3
+"""A minke whale struck by a tidal-turbine rotor, submerged (issue #6): builds
+the scene, runs in.whale-turbine and writes the time histories, the frames
+and a summary.
+
+    python3 whale_turbine.py [--size small|production] [--speed 2.0] [--current 1.5] [--rpm 15]
+                             [--tend T] [--dp DP] [--mode plain|kk] [--out DIR] [--frames N] [--dumps N]
+                             [--steps N] [--sub yes|no] [--quick] [--build-only]
+
+The scene (doc/whale-turbine.md): a 7 m minke whale (python/sphlsm/whale.py;
+skin, blubber and core, materials from potentials/minke_whale.tissues) with
+its axis at radius --radius from the rotor axis, swimming at --speed through
+water that flows at --current along +x into the plane x = 0 of an 18 m
+three-blade rotor (python/sphlsm/turbine.py) turning at --rpm.  The water is
+a block around the whale and the part of the blade's path that crosses it,
+with free faces (no gravity); the blade that strikes starts just outside the
+block, already turning, and is timed to sweep through the whale's axis when
+a point --hit behind the snout (at --speed) crosses the rotor plane.
+
+Written to --out (default build/results/whale-turbine): history.csv (time,
+the whale's centre of mass and its velocity, the largest connection strain
+per tissue, the force and axial torque on the rotor, SPH-LSM count, the
+closest whale-rotor distance), frames (PNG, coloured by speed) and dumps if
+asked, summary.json.  Checked every --check s: no atom lost, no NaN, water
+density within 3 % of rho0, mass constant, every whale particle keeps its
+tissue (its type is the tissue's LSM or SPH-LSM type).  --steps N: run N
+steps only and report the cost per simulated second (for the production
+size).
+"""
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+from sphlsm import fluid, materials, scene, turbine, whale  # noqa: E402
+from sphlsm.run import Checks, gather, instance, metric, write_summary  # noqa: E402
+
+RHO0 = 1000.0
+TISSUES = ("skin", "blubber", "core")
+# block around the whale: half-widths across (y: the blade's path, z: radial) and reach behind/ahead (m)
+SIZES = {"small": {"dp": 0.12, "half": 1.3, "behind": 0.6, "ahead": 1.5, "tend": 0.4},
+         "production": {"dp": 0.06, "half": 2.5, "behind": 1.0, "ahead": 3.0, "tend": 1.0}}
+QUICK = {"dp": 0.2, "half": 1.0, "behind": 0.4, "ahead": 0.8, "tend": 0.05}
+
+
+def arguments(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--size", default="small", choices=sorted(SIZES))
+    ap.add_argument("--quick", action="store_true", help="a coarse, short version (validation --quick, tests)")
+    ap.add_argument("--dp", type=float, help="particle spacing (default by size)")
+    ap.add_argument("--tend", type=float, help="end time (s; default by size)")
+    ap.add_argument("--speed", type=float, default=2.0, help="the whale's speed through the water (m/s)")
+    ap.add_argument("--current", type=float, default=1.5, help="current along +x (m/s)")
+    ap.add_argument("--rpm", type=float, default=15.0, help="rotor speed (rpm; tip speed 14 m/s at 15)")
+    ap.add_argument("--radius", type=float, default=6.0, help="radius of the whale's axis from the rotor axis (m)")
+    ap.add_argument("--hit", type=float, default=2.0, help="where the blade strikes: m behind the snout")
+    ap.add_argument("--timing-speed", type=float, help="time the blade for this swimming speed instead (speed study)")
+    ap.add_argument("--length", type=float, default=7.0, help="whale length (m)")
+    ap.add_argument("--mach", type=float, default=0.1, help="c0 = fastest speed in the water / mach")
+    ap.add_argument("--viscosity", default="artificial 0.01", help="'artificial ALPHA' or 'laminar NU'")
+    ap.add_argument("--delta", type=float, default=0.0, help="delta-SPH coefficient (0: off)")
+    ap.add_argument("--ambient", type=float, default=4.0e5,
+                    help="absolute pressure around the water (Pa; 4 bar at 30 m depth); 0: none")
+    ap.add_argument("--ct", type=float, default=0.5)
+    ap.add_argument("--sub", default="yes", choices=["yes", "no"], help="solid sub-cycling")
+    ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--chunk", type=int, default=20, help="LAMMPS steps between samples")
+    ap.add_argument("--check", type=float, default=0.05, help="time between stability checks (s)")
+    ap.add_argument("--frames", type=int, default=0, help="dump image every N steps (0: none)")
+    ap.add_argument("--dumps", type=int, default=0, help="dump custom every N steps (0: none)")
+    ap.add_argument("--steps", type=int, help="run this many steps only and report the cost per simulated second")
+    ap.add_argument("--build-only", action="store_true", help="write the data file and the variables, do not run")
+    ap.add_argument("--out")
+    a = ap.parse_args(argv)
+    size = dict(QUICK if a.quick else SIZES[a.size])
+    a.dp = a.dp or size["dp"]
+    a.tend = a.tend or size["tend"]
+    a.geometry = size
+    return a
+
+
+def build(a, out):
+    """The data file and what the run needs to know: {variables, nwhale, tissue, bonds, kinds, ...}."""
+    dp, half = a.dp, a.geometry["half"]
+    omega = a.rpm * 2.0 * math.pi / 60.0
+    vwhale = a.current + a.speed
+    h = fluid.smoothing_length(dp, 3)
+    zc = dp * round(a.radius / dp)                                    # on the lattice
+    xw, tissue, bonds, kinds, _ = whale.build(a.length, dp)
+    xw = xw * np.array([-1.0, 1.0, 1.0])                              # snout at x = 0, tail towards -x
+    xw[:, 2] += zc
+    lo = np.array([-a.length - a.geometry["behind"], -half, zc - half])
+    hi = np.array([a.geometry["ahead"], half, zc + half])
+    # the striking blade starts just outside the block (2h clear of it), turning: find its angle
+    r_in, r_out = zc - half, zc + half
+    phi = 0.0
+    while True:
+        xr, _ = turbine.rotor(dp, phase=-phi, r_min=r_in - 2 * h)
+        near = np.all((xr > lo - 2 * h) & (xr < hi + 2 * h), axis=1)
+        if not near.any():
+            break
+        phi += 0.01
+    t_hit = phi / omega
+    # the snout at 0 + shift: the point --hit behind it crosses the rotor plane at t_hit
+    shift = dp * round((a.hit - (a.current + (a.timing_speed or a.speed)) * t_hit) / dp)
+    xw[:, 0] += shift
+    lo[0] += shift
+    rotor, _ = turbine.rotor(dp, phase=-phi)
+    water = scene.fluid_block(lo, hi, dp, bodies=[xw, rotor])
+    x = np.concatenate([xw, rotor, water])
+    types = np.concatenate([2 * tissue + 3, np.full(len(rotor), 2), np.ones(len(water), dtype=int)])
+    mats = materials.read()
+    masses = [RHO0 * dp ** 3, RHO0 * dp ** 3] + [mats[t]["rho"] * dp ** 3 for t in TISSUES for _ in (0, 1)]
+    R = 9.0 + 2 * h
+    box_lo = np.minimum(x.min(axis=0), [lo[0], -R, -R]) - 2 * h
+    box_hi = np.maximum(x.max(axis=0), [hi[0], R, R]) + 2 * h
+    data = out / "whale-turbine.data"
+    scene.write_data(data, box_lo, box_hi, x, types, 8, masses, bonds, kinds, 2,
+                     "SPH-LSM minke whale and tidal-turbine rotor (examples/whale-turbine)")
+    vmax = max(omega * r_out + a.current, vwhale)                     # fastest speed in the water
+    c0 = vmax / a.mach
+    variables = {"data": str(data), "tissues": str(ROOT / "potentials/minke_whale.tissues"), "dp": dp,
+                 "c0": c0, "omega": omega, "U": a.current, "Vw": a.speed, "Drep": vmax ** 2, "ct": a.ct,
+                 "visc": a.viscosity, "delta": a.delta, "Pamb": a.ambient,
+                 "sub": a.sub, "tend": a.tend, "vmax": vmax, "zcut": zc}
+    look = (np.array([-1.0, 0.0, zc]) - box_lo) / (box_hi - box_lo)           # the camera's centre, as fractions
+    variables.update({"xc": look[0], "yc": look[1], "zc": look[2]})
+    info = {"variables": variables, "nwhale": len(xw), "nrotor": len(rotor), "nwater": len(water),
+            "tissue": tissue, "bonds": bonds, "r0": np.where(kinds == 1, dp, math.sqrt(2.0) * dp),
+            "t_hit": t_hit, "phase": -phi, "snout0": shift, "block": [lo.tolist(), hi.tolist()], "h": h}
+    (out / "scene.json").write_text(json.dumps({k: v for k, v in info.items()
+                                                if k not in ("tissue", "bonds", "r0")}, indent=2))
+    return info
+
+
+def start(a, info, out):
+    extra = []
+    for k, v in info["variables"].items():
+        extra += ["-var", k, str(v)]
+    extra += ["-var", "drive", "1", "-var", "image", str(a.frames), "-var", "dump", str(a.dumps)]
+    lmp = instance(a.mode, extra=extra)
+    lmp.command(f"log {out / 'log.lammps'}")
+    lmp.command(f"shell cd {out}")
+    lmp.file(str(HERE / "in.whale-turbine"))
+    lmp.command("thermo 1000")
+    lmp.command("run 0 post no")
+    return lmp
+
+
+def strains(x, info):
+    """Largest connection strain |r|/r0 - 1 (stretch or compression, by magnitude) per tissue (either end)."""
+    b, nw = info["bonds"], info["nwhale"]
+    xw = x[:nw]
+    e = np.abs(np.linalg.norm(xw[b[:, 0]] - xw[b[:, 1]], axis=1) / info["r0"] - 1.0)
+    out = []
+    for t in range(len(TISSUES)):
+        mask = (info["tissue"][b[:, 0]] == t) | (info["tissue"][b[:, 1]] == t)
+        out.append(float(e[mask].max()) if mask.any() else 0.0)
+    return out
+
+
+def run(a, info, out):
+    from scipy.spatial import cKDTree
+    lmp = start(a, info, out)
+    nw, nr = info["nwhale"], info["nrotor"]
+    checks = Checks(lmp, RHO0)
+    kept = {"tissues": True}
+    worst = []
+
+    def sample(t):
+        x, types, _, _ = gather(lmp)
+        gap = float(cKDTree(x[nw:nw + nr]).query(x[:nw])[0].min())
+        f = [lmp.extract_compute("frotor", 0, 1)[k] for k in range(3)]
+        return [t] + [lmp.extract_variable(v) for v in ("xw", "yw", "zw", "vxw", "vyw", "vzw")] + strains(x, info) \
+            + f + [lmp.extract_compute("trotor", 0, 0), lmp.extract_fix("iface", 0, 1, 3), gap,
+                   lmp.extract_fix("sph", 0, 1, 5)]
+
+    def check(x, types):
+        t = info["tissue"]
+        kept["tissues"] &= bool(np.all((types[:nw] == 2 * t + 3) | (types[:nw] == 2 * t + 4)))
+        # where the water is densest: how far from the rotor and from the whale
+        _, _, rho, _ = gather(lmp)
+        water = np.flatnonzero(types == 1)
+        i = water[np.argmax(np.abs(rho[water] / RHO0 - 1.0))]
+        worst.append([lmp.get_thermo("time"), rho[i] / RHO0 - 1.0, *x[i],
+                      float(cKDTree(x[nw:nw + nr]).query(x[i])[0]), float(cKDTree(x[:nw]).query(x[i])[0])])
+
+    hist = [sample(0.0)]
+    if a.steps:        # cost only: a first chunk to settle the set-up, then the timed steps
+        checks.advance(a.chunk)
+        t0, s0 = time.perf_counter(), lmp.get_thermo("time")
+        ok = checks.advance(a.steps)
+        wall, sim = time.perf_counter() - t0, lmp.get_thermo("time") - s0
+        x, types, _ = checks.take(lmp.get_thermo("time"))
+        check(x, types)
+        rows, steps = [sample(lmp.get_thermo("time"))], a.steps + a.chunk
+        result = {"cost_s_per_s": wall / sim if ok and sim > 0 else float("nan"), "timed_steps": a.steps,
+                  "timed_wall_s": wall, "timed_sim_s": sim}
+    else:
+        t0 = time.perf_counter()
+        rows, steps, wall = checks.drive(a.tend, a.chunk, a.check, sample, check)
+        wall = time.perf_counter() - t0
+        result = {"cost_s_per_s": wall / max(lmp.get_thermo("time"), 1e-30)}
+    lmp.close()
+    h = np.array(hist + rows)
+    np.savetxt(out / "checks.csv", np.array(worst).reshape(-1, 7), delimiter=",", comments="",
+               header="t_s,rho_dev_water_max,x_m,y_m,z_m,distance_to_rotor_m,distance_to_whale_m")
+    contact = h[:, 15] < 1.5 * a.dp
+    result.update({
+        "history": h, "steps": steps, "wall_s": wall, "particles": checks.natoms, "tend": float(h[-1, 0]),
+        "stable": checks.stable, "failure": checks.failure, "worst": checks.worst, "tissues_kept": kept["tissues"],
+        "check_metrics": checks.metrics(), "contact": bool(contact.any()),
+        "t_contact": float(h[np.argmax(contact), 0]) if contact.any() else None,
+        "peak_strain": {t: float(h[:, 7 + k].max()) for k, t in enumerate(TISSUES)},
+        "peak_force": float(np.linalg.norm(h[:, 10:13], axis=1).max()),
+        "dvy_whale": float(h[:, 5].max() - h[:, 5].min()), "nsub_median": float(np.median(h[1:, 16]))})
+    return result
+
+
+COLUMNS = ("t_s,xcm_m,ycm_m,zcm_m,vxcm_m_s,vycm_m_s,vzcm_m_s,strain_skin,strain_blubber,strain_core,"
+           "Fx_rotor_N,Fy_rotor_N,Fz_rotor_N,Tx_rotor_Nm,n_sphlsm,gap_whale_rotor_m,substeps")
+
+
+def frames_to_png(out):
+    """LAMMPS built without libpng writes PPM: convert the frames (Pillow)."""
+    from PIL import Image
+    for p in sorted(out.glob("frame.*.ppm")):
+        Image.open(p).save(p.with_suffix(".png"))
+        p.unlink()
+
+
+def plots(r, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = r["history"]
+    fig, ax = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    ax[0, 0].plot(h[:, 0], h[:, 4], label="vx")
+    ax[0, 0].plot(h[:, 0], h[:, 5], label="vy")
+    ax[0, 0].plot(h[:, 0], h[:, 6], label="vz")
+    ax[0, 0].set_ylabel("whale centre-of-mass velocity (m/s)")
+    for k, t in enumerate(TISSUES):
+        ax[0, 1].plot(h[:, 0], h[:, 7 + k], label=t)
+    ax[0, 1].set_ylabel("largest connection strain")
+    for k, c in enumerate("xyz"):
+        ax[1, 0].plot(h[:, 0], h[:, 10 + k] / 1e3, label=f"F{c}")
+    ax[1, 0].set_ylabel("force on the rotor (kN)")
+    ax[1, 1].plot(h[:, 0], h[:, 15], label="gap")
+    ax[1, 1].axhline(1.5 * r["dp"], color="k", lw=0.5, ls="--", label="contact")
+    ax[1, 1].set_ylabel("closest whale-rotor distance (m)")
+    for a_ in ax.flat:
+        a_.legend()
+    for a_ in ax[1]:
+        a_.set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(out / "histories.png", dpi=100)
+    plt.close(fig)
+
+
+def main(argv=None):
+    a = arguments(argv)
+    out = Path(a.out or ROOT / "build/results/whale-turbine").resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    info = build(a, out)
+    print(f"scene: {info['nwhale']} whale, {info['nrotor']} rotor, {info['nwater']} water particles "
+          f"(dp {a.dp} m, c0 {info['variables']['c0']:.0f} m/s); blade at the whale's axis at t = "
+          f"{info['t_hit']:.3f} s")
+    if a.build_only:
+        print(" ".join(f"-var {k} {v}" for k, v in info["variables"].items()))
+        return 0
+    r = run(a, info, out)
+    r["dp"] = a.dp
+    np.savetxt(out / "history.csv", r["history"], delimiter=",", header=COLUMNS, comments="")
+    if a.frames:
+        frames_to_png(out)
+    if not a.steps:
+        plots(r, out)
+    case = "whale-turbine" + ("-quick" if a.quick else "" if a.size == "small" else "-" + a.size)
+    metrics = [*r["check_metrics"],
+               metric("tissues_kept", float(r["tissues_kept"]), 1.0, 0.0 if r["tissues_kept"] else 1.0, 0.0),
+               metric("cost_s_per_simulated_s", r["cost_s_per_s"], None, None, None),
+               metric("contact", float(r["contact"]), None, None, None),
+               *[metric(f"peak_strain_{t}", v, None, None, None) for t, v in r["peak_strain"].items()],
+               metric("peak_rotor_force_N", r["peak_force"], None, None, None)]
+    if not a.steps:
+        metrics.append(metric("end_time", r["tend"], a.tend, r["tend"] / a.tend - 1, 0.01))
+    keep = {k: v for k, v in r.items() if k != "history"}
+    keep.update({"size": a.size, "quick": a.quick, "speed": a.speed, "current": a.current, "rpm": a.rpm,
+                 "mode": a.mode, "sub": a.sub, "t_hit": info["t_hit"]})
+    write_summary(out, case, [keep], metrics,
+                  "no reference: a demonstration scene (the seed's Fig. 6); gates stability only. cost = wall s per "
+                  "simulated s; strains are |r|/r0 - 1 of the connections; contact = the closest whale-rotor "
+                  "distance below 1.5 dp")
+    print(f"{r['particles']} particles, {r['steps']} steps to t = {r['tend']:.3f} s in {r['wall_s']:.0f} s "
+          f"({r['cost_s_per_s']:.0f} s per simulated s, {r['nsub_median']:.0f} sub-steps); stable {r['stable']}, "
+          f"water density within {100 * r['worst']['rho_dev']:.2f} %, tissues kept {r['tissues_kept']}; contact "
+          f"{r['contact']} (t = {r['t_contact']}), peak strain " +
+          ", ".join(f"{t} {v:.3f}" for t, v in r["peak_strain"].items()) +
+          f"; peak rotor force {r['peak_force'] / 1e3:.1f} kN; whale vy range {r['dvy_whale']:.3f} m/s")
+    ok = r["stable"] and r["tissues_kept"] and r["worst"]["rho_dev"] <= 0.03
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
