@@ -292,7 +292,8 @@ def main(argv=None):
                *[metric(f"peak_strain_{t}", v, None, None, None) for t, v in r["peak_strain"].items()],
                metric("peak_rotor_force_N", r["peak_force"], None, None, None)]
     if not a.steps:
-        metrics.append(metric("end_time", r["tend"], a.tend, r["tend"] / a.tend - 1, 0.01))
+        # reached the end time (the last chunk may step past it): the error is the shortfall
+        metrics.append(metric("end_time", r["tend"], a.tend, min(0.0, r["tend"] / a.tend - 1), 1e-9))
     keep = {k: v for k, v in r.items() if k != "history"}
     keep.update({"size": a.size, "quick": a.quick, "speed": a.speed, "current": a.current, "rpm": a.rpm,
                  "mode": a.mode, "sub": a.sub, "t_hit": info["t_hit"]})
