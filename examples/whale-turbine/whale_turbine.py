@@ -31,6 +31,7 @@ size).
 import argparse
 import json
 import math
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -275,7 +276,7 @@ def main(argv=None):
           f"(dp {a.dp} m, c0 {info['variables']['c0']:.0f} m/s); blade at the whale's axis at t = "
           f"{info['t_hit']:.3f} s")
     if a.build_only:
-        print(" ".join(f"-var {k} {v}" for k, v in info["variables"].items()))
+        print(" ".join(f"-var {k} {shlex.quote(str(v))}" for k, v in info["variables"].items()))
         return 0
     r = run(a, info, out)
     r["dp"] = a.dp
