@@ -13,7 +13,8 @@ error and time), the cheapest point that reaches 1 %, 5 % and 10 %, and the
 observed order of convergence with resolution (the slope of log error
 against log spacing over the resolution sweep); one PNG per case plots error
 against wall time, each point labelled.  Cases without a stored reference
-(the 3-D dam break's probes, the gate's displacements) report cost only.
+(the 3-D dam break's probes, the gate's displacements, the whale-turbine
+scene) report cost only.
 
 --quick runs a few small points per case (minutes; CI tests that the report
 has every case with finite numbers); the full sweep takes hours here.  Times
@@ -112,6 +113,10 @@ CASES = {
     "gate2d": ("examples/gate/gate.py", "no stored experimental series: cost only", no_reference,
                [P("0.02 s", ["--tend", "0.02"], 0.001)],
                [P("0.4 s", ["--tend", "0.4"], 0.001)]),
+    "whale-turbine": ("examples/whale-turbine/whale_turbine.py", "no reference (a demonstration scene): cost only",
+                      no_reference,
+                      [P("dp=0.2 0.03 s", ["--quick", "--tend", "0.03"], 0.2)],
+                      [P(f"dp={d} 0.4 s", ["--dp", str(d)], d) for d in (0.2, 0.16, 0.12)]),
 }
 
 
