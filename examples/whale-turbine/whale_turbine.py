@@ -137,9 +137,11 @@ def build(a, out):
     variables.update({"xc": look[0], "yc": look[1], "zc": look[2]})
     info = {"variables": variables, "nwhale": len(xw), "nrotor": len(rotor), "nwater": len(water),
             "tissue": tissue, "bonds": bonds, "r0": np.where(kinds == 1, dp, math.sqrt(2.0) * dp),
+            # per tissue: the connections with an end in it
+            "bond_tissue": [(tissue[bonds[:, 0]] == t) | (tissue[bonds[:, 1]] == t) for t in range(len(TISSUES))],
             "t_hit": t_hit, "phase": -phi, "snout0": shift, "block": [lo.tolist(), hi.tolist()], "h": h}
     (out / "scene.json").write_text(json.dumps({k: v for k, v in info.items()
-                                                if k not in ("tissue", "bonds", "r0")}, indent=2))
+                                                if k not in ("tissue", "bonds", "r0", "bond_tissue")}, indent=2))
     return info
 
 
@@ -159,14 +161,9 @@ def start(a, info, out):
 
 def strains(x, info):
     """Largest connection strain |r|/r0 - 1 (stretch or compression, by magnitude) per tissue (either end)."""
-    b, nw = info["bonds"], info["nwhale"]
-    xw = x[:nw]
+    b, xw = info["bonds"], x[:info["nwhale"]]
     e = np.abs(np.linalg.norm(xw[b[:, 0]] - xw[b[:, 1]], axis=1) / info["r0"] - 1.0)
-    out = []
-    for t in range(len(TISSUES)):
-        mask = (info["tissue"][b[:, 0]] == t) | (info["tissue"][b[:, 1]] == t)
-        out.append(float(e[mask].max()) if mask.any() else 0.0)
-    return out
+    return [float(e[mask].max()) if mask.any() else 0.0 for mask in info["bond_tissue"]]
 
 
 def run(a, info, out):
@@ -188,12 +185,11 @@ def run(a, info, out):
     def check(x, types):
         t = info["tissue"]
         kept["tissues"] &= bool(np.all((types[:nw] == 2 * t + 3) | (types[:nw] == 2 * t + 4)))
-        # where the water is densest: how far from the rotor and from the whale
-        _, _, rho, _ = gather(lmp)
-        water = np.flatnonzero(types == 1)
-        i = water[np.argmax(np.abs(rho[water] / RHO0 - 1.0))]
-        worst.append([lmp.get_thermo("time"), rho[i] / RHO0 - 1.0, *x[i],
-                      float(cKDTree(x[nw:nw + nr]).query(x[i])[0]), float(cKDTree(x[:nw]).query(x[i])[0])])
+        # where the water deviates most from rho0 (the check just taken found it): how far from the rotor and the whale
+        row = checks.rows[-1]
+        p = np.array(row["worst"]["x"])
+        worst.append([row["t"], row["worst"]["rho_rel"], *p, float(np.linalg.norm(x[nw:nw + nr] - p, axis=1).min()),
+                      float(np.linalg.norm(x[:nw] - p, axis=1).min())])
 
     hist = [sample(0.0)]
     if a.steps:        # cost only: a first chunk to settle the set-up, then the timed steps
@@ -207,9 +203,7 @@ def run(a, info, out):
         result = {"cost_s_per_s": wall / sim if ok and sim > 0 else float("nan"), "timed_steps": a.steps,
                   "timed_wall_s": wall, "timed_sim_s": sim}
     else:
-        t0 = time.perf_counter()
         rows, steps, wall = checks.drive(a.tend, a.chunk, a.check, sample, check)
-        wall = time.perf_counter() - t0
         result = {"cost_s_per_s": wall / max(lmp.get_thermo("time"), 1e-30)}
     lmp.close()
     h = np.array(hist + rows)

@@ -61,12 +61,16 @@ class Checks:
         self.worst = {"rho_dev": 0.0, "t_rho_dev": 0.0, "mass_dev": 0.0}
 
     def take(self, t):
-        """Check at time t; returns (x, types) for the caller's own checks and whether to go on."""
+        """Check at time t; returns (x, types) for the caller's own checks and whether to go on.  The row
+        also keeps where the fluid's density deviates most: that particle's index, position and rho/rho0 - 1."""
         import numpy as np
         x, types, rho, m = gather(self.lmp)
-        dev = float(np.abs(rho[types == self.fluid] / self.rho0 - 1).max())
+        fluid = np.flatnonzero(types == self.fluid)
+        i = fluid[np.argmax(np.abs(rho[fluid] / self.rho0 - 1))]
+        dev = float(abs(rho[i] / self.rho0 - 1))
         row = {"t": t, "natoms": len(types), "finite": bool(np.isfinite(x).all() and np.isfinite(rho).all()),
-               "rho_dev": dev, "mass": float(m.sum())}
+               "rho_dev": dev, "mass": float(m.sum()),
+               "worst": {"index": int(i), "x": x[i].tolist(), "rho_rel": float(rho[i] / self.rho0 - 1)}}
         self.rows.append(row)
         if dev > self.worst["rho_dev"]:
             self.worst["rho_dev"], self.worst["t_rho_dev"] = dev, t

@@ -387,9 +387,6 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
         mass_scale[i] = scale_one;
         fixed_mass[i] = rho0_one * volume_one;
         ambient[i] = ambient_one;
-        rho_floor[i] = role_one == phys::ROLE_BOUNDARY ? rho0_one
-                       : ambient_one > 0.0 ? phys::sph_cavitation_density(rho0_one, c0_one, gamma_one, ambient_one)
-                                           : 0.0;
       }
       setflag[i][j] = 1;
       count++;
@@ -410,6 +407,12 @@ void PairSPHLSMFluid::init_style()
   params.dim = domain->dimension;
   params.hinv = 1.0 / params.h;
   params.norm = phys::sph_kernel_norm(params.kernel, params.dim, params.h);
+  // each type's lowest density, from its coefficients: rho0 for boundary particles, the cavitation density
+  // with an ambient pressure, none else
+  for (int i = 1; i <= atom->ntypes; i++)
+    rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
+                   : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
+                                                  : 0.0;
   neighbor->add_request(this);
 }
 
@@ -435,7 +438,6 @@ void PairSPHLSMFluid::write_restart(FILE *fp)
     fwrite(&c0[i], sizeof(double), 1, fp);
     fwrite(&gamma[i], sizeof(double), 1, fp);
     fwrite(&ambient[i], sizeof(double), 1, fp);
-    fwrite(&rho_floor[i], sizeof(double), 1, fp);
     for (int j = i; j <= atom->ntypes; j++) fwrite(&setflag[i][j], sizeof(int), 1, fp);
   }
 }
@@ -456,7 +458,6 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
       utils::sfread(FLERR, &c0[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &gamma[i], sizeof(double), 1, fp, nullptr, error);
       utils::sfread(FLERR, &ambient[i], sizeof(double), 1, fp, nullptr, error);
-      utils::sfread(FLERR, &rho_floor[i], sizeof(double), 1, fp, nullptr, error);
     }
     MPI_Bcast(&roles[i], 1, MPI_INT, 0, world);
     MPI_Bcast(&mass_scale[i], 1, MPI_DOUBLE, 0, world);
@@ -465,7 +466,6 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
     MPI_Bcast(&c0[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&gamma[i], 1, MPI_DOUBLE, 0, world);
     MPI_Bcast(&ambient[i], 1, MPI_DOUBLE, 0, world);
-    MPI_Bcast(&rho_floor[i], 1, MPI_DOUBLE, 0, world);
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);

@@ -67,7 +67,7 @@ class PairSPHLSMFluid : public Pair {
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
   double *fixed_mass;            // per type: a fixed SPH mass rho0 V (pair_coeff ... volume V), 0: none
   double *ambient;               // per type: ambient pressure (pair_coeff ... ambient Pa), 0: none
-  double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none)
+  double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int irho;                      // index of d_rho
   int nmax;
