@@ -105,8 +105,27 @@ else()
 endif()
 target_compile_options(sphlsmplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
+# The pair loops are SIMD loops (#pragma omp simd, no branches): they vectorise with these flags.  No errno and
+# no trapping maths let sqrt and divisions be vector instructions under a mask.  SPHLSM_NATIVE compiles for the
+# CPU that builds (as LAMMPS' INTEL package does with -xHost): AVX-512 where there is one, and hardware gathers,
+# which GCC turns off by default on CPUs with the Gather Data Sampling mitigation (it emulates them, 1.4x slower
+# here).  Turn it off to build a plugin for other machines.
+option(SPHLSM_NATIVE "Compile for the CPU of the building machine" ON)
+include(CheckCXXCompilerFlag)
+set(_simd_flags -fopenmp-simd -fno-math-errno -fno-trapping-math)
+if(SPHLSM_NATIVE)
+  list(APPEND _simd_flags -march=native -mgather -mprefer-vector-width=512)
+endif()
+foreach(_flag IN LISTS _simd_flags)
+  string(MAKE_C_IDENTIFIER "HAS${_flag}" _var)
+  check_cxx_compiler_flag("${_flag}" ${_var})
+  if(${_var})
+    target_compile_options(sphlsmplugin PRIVATE ${_flag})
+  endif()
+endforeach()
+
 # Tests of the formula header alone (no LAMMPS)
 add_executable(test_sphlsm_physics unittest/cpp/test_sphlsm_physics.cpp)
 target_include_directories(test_sphlsm_physics PRIVATE ${SPHLSM_SRC})
 
-message(STATUS "SPH-LSM: LAMMPS at ${LAMMPS_SOURCE_DIR}, Kokkos styles: ${SPHLSM_KOKKOS}, sizes ${_lmp_sizes}")
+message(STATUS "SPH-LSM: LAMMPS at ${LAMMPS_SOURCE_DIR}, Kokkos styles: ${SPHLSM_KOKKOS}, sizes ${_lmp_sizes}, native ${SPHLSM_NATIVE}")

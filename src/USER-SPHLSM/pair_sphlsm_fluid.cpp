@@ -20,6 +20,7 @@
 #include "force.h"
 #include "memory.h"
 #include "neigh_list.h"
+#include "neigh_request.h"
 #include "neighbor.h"
 
 #include <cmath>
@@ -33,12 +34,12 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), nmax(0), prho2(nullptr), comm_phase(0)
+    irho(-1), nmax(0), prho2(nullptr), smass(nullptr), prole(nullptr), packed(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0};
   comm_forward = 1;
-  comm_reverse = 5;
+  no_virial_fdotr_compute = 1;    // full list: the virial from the pair terms
   restartinfo = 1;
   single_enable = 0;
   one_coeff = 0;
@@ -66,6 +67,9 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
   memory->destroy(prho2);
+  memory->destroy(smass);
+  memory->destroy(prole);
+  memory->destroy(packed);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -83,6 +87,12 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->create(viscmax, nmax, "pair:viscmax");
   memory->create(soundspeed, nmax, "pair:soundspeed");
   memory->create(prho2, nmax, "pair:prho2");
+  memory->destroy(smass);
+  memory->destroy(prole);
+  memory->create(smass, nmax, "pair:smass");
+  memory->create(prole, nmax, "pair:prole");
+  memory->destroy(packed);
+  memory->create(packed, NPACK * nmax, "pair:packed");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -94,39 +104,33 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   if (atom->nmax > nmax) grow_arrays(atom->nmax);
   const int nall = atom->nlocal + atom->nghost;
 
-  // densities of ghosts, then pressure and sound speed once per atom
+  // densities of the ghosts, then pressure, sound speed, SPH mass and role once per atom
 
-  comm_phase = 0;
   comm->forward_comm(this);
   eos_all(nall);
 
   phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on, auto repel) {
-    compute_pairs<decltype(kernel)::value, decltype(visc)::value, decltype(diff)::value, decltype(xsph_on)::value,
-                  decltype(repel)::value>();
+    constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
+    constexpr int X = decltype(xsph_on)::value, R = decltype(repel)::value;
+    if (vflag_either) compute_pairs<K, V, D, X, R, 1>();
+    else compute_pairs<K, V, D, X, R, 0>();
   });
-
-  if (force->newton_pair) {
-    comm_phase = 1;
-    comm->reverse_comm(this);
-  }
-  if (vflag_fdotr) virial_fdotr_compute();
 }
 
 /* ----------------------------------------------------------------------
-   the pair loop of one compiled variant (kernel, viscosity, diffusion, XSPH, repulsion)
+   the pair loop of one compiled variant (kernel, viscosity, diffusion, XSPH,
+   repulsion, virial): every particle gathers over its full neighbour list
+   (no writes to neighbours, so the inner loop is one SIMD loop; each pair is
+   evaluated from both ends, as the /kk form does)
 ------------------------------------------------------------------------- */
 
-template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void PairSPHLSMFluid::compute_pairs()
+template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
 {
-  double **x = atom->x;
-  double **v = atom->v;
+  const double *const pk = packed;
   double **f = atom->f;
-  const double *rho = atom->dvector[irho];
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
+  const double cut2 = 4.0 * params.h * params.h;
+  const phys::FluidParams<double> prm = params;
+  const phys::SPHPairTable<double> table = phys::sph_pair_table<double>();
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -135,56 +139,69 @@ template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void PairSPHLSMFl
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int itype = type[i];
-    if (roles[itype] == phys::ROLE_NONE) continue;
-    const phys::FluidParticle<double> a = {rho[i], prho2[i], soundspeed[i],
-                                           phys::sph_mass(rmass ? rmass[i] : mass[itype], mass_scale[itype],
-                                                          fixed_mass[itype]),
-                                           v[i][0], v[i][1], v[i][2]};
-    const int *jlist = firstneigh[i];
-    for (int jj = 0; jj < numneigh[i]; jj++) {
+    const int ri = prole[i];
+    if (ri == phys::ROLE_NONE) continue;
+    const double *const interacts = table.interacts + phys::SPH_NROLES * ri;
+    const double *const diffuses = table.diffuses + phys::SPH_NROLES * ri;
+    const double *const repels = table.repels + phys::SPH_NROLES * ri;
+    const double *const pi = pk + NPACK * i;
+    const phys::FluidParticle<double> a = {pi[6], pi[7], soundspeed[i], smass[i], pi[3], pi[4], pi[5]};
+    const double xi = pi[0], yi = pi[1], zi = pi[2];
+    double fx = 0.0, fy = 0.0, fz = 0.0, dr = 0.0, xs0 = 0.0, xs1 = 0.0, xs2 = 0.0, vmax = 0.0;
+    double w0 = 0.0, w1 = 0.0, w2 = 0.0, w3 = 0.0, w4 = 0.0, w5 = 0.0;
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    // every neighbour is evaluated and the pairs out of reach or without SPH between them are dropped by
+    // selects: no branch in the loop, so it vectorises
+    SPHLSM_SIMD(reduction(+ : fx, fy, fz, dr, xs0, xs1, xs2, w0, w1, w2, w3, w4, w5) reduction(max : vmax))
+    for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      if (!phys::sph_interacts(roles[itype], roles[jtype])) continue;
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      const int jp = NPACK * j;    // (indexed, not a pointer: GCC gathers only from base[index])
+      const double delx = xi - pk[jp], dely = yi - pk[jp + 1], delz = zi - pk[jp + 2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const phys::FluidParticle<double> b = {rho[j], prho2[j], soundspeed[j],
-                                             phys::sph_mass(rmass ? rmass[j] : mass[jtype], mass_scale[jtype],
-                                                            fixed_mass[jtype]),
-                                             v[j][0], v[j][1], v[j][2]};
+      const int rj = prole[j];
+      const bool in = (rsq < cut2) & (interacts[rj] > 0.5);
+      const phys::FluidParticle<double> b = {pk[jp + 6], pk[jp + 7], soundspeed[j], smass[j], pk[jp + 3],
+                                             pk[jp + 4], pk[jp + 5]};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(roles[itype], roles[jtype]),
-          phys::sph_repels(roles[itype], roles[jtype]));
-
-      f[i][0] += out.fx;
-      f[i][1] += out.fy;
-      f[i][2] += out.fz;
-      drho[i] += out.drho_a;
+          prm, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > 0.5,
+          repels[rj] > 0.5);
+      fx += in ? out.fx : 0.0;
+      fy += in ? out.fy : 0.0;
+      fz += in ? out.fz : 0.0;
+      dr += in ? out.drho_a : 0.0;
       if (XSPH) {
-        xsph[i][0] += out.xw_a * (b.vx - a.vx);
-        xsph[i][1] += out.xw_a * (b.vy - a.vy);
-        xsph[i][2] += out.xw_a * (b.vz - a.vz);
+        xs0 += in ? out.xw_a * (b.vx - a.vx) : 0.0;
+        xs1 += in ? out.xw_a * (b.vy - a.vy) : 0.0;
+        xs2 += in ? out.xw_a * (b.vz - a.vz) : 0.0;
       }
-      viscmax[i] = MAX(viscmax[i], out.visc_rate);
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= out.fx;
-        f[j][1] -= out.fy;
-        f[j][2] -= out.fz;
-        drho[j] += out.drho_b;
-        if (XSPH) {
-          xsph[j][0] += out.xw_b * (a.vx - b.vx);
-          xsph[j][1] += out.xw_b * (a.vy - b.vy);
-          xsph[j][2] += out.xw_b * (a.vz - b.vz);
-        }
-        viscmax[j] = MAX(viscmax[j], out.visc_rate);
+      const double vrate = in ? out.visc_rate : 0.0;
+      vmax = vrate > vmax ? vrate : vmax;
+      if (VIRIAL) {    // half of each pair's virial, as ev_tally_xyz_full
+        w0 += in ? delx * out.fx : 0.0;
+        w1 += in ? dely * out.fy : 0.0;
+        w2 += in ? delz * out.fz : 0.0;
+        w3 += in ? delx * out.fy : 0.0;
+        w4 += in ? delx * out.fz : 0.0;
+        w5 += in ? dely * out.fz : 0.0;
       }
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, out.fx, out.fy, out.fz, delx, dely, delz);
+    }
+    f[i][0] += fx;
+    f[i][1] += fy;
+    f[i][2] += fz;
+    drho[i] = dr;
+    xsph[i][0] = xs0;
+    xsph[i][1] = xs1;
+    xsph[i][2] = xs2;
+    viscmax[i] = vmax;
+    if (VIRIAL) {
+      const double w[6] = {0.5 * w0, 0.5 * w1, 0.5 * w2, 0.5 * w3, 0.5 * w4, 0.5 * w5};
+      for (int k = 0; k < 6; k++) {
+        if (vflag_global) virial[k] += w[k];
+        if (vflag_atom) vatom[i][k] += w[k];
+      }
     }
   }
-
 }
 
 /* ----------------------------------------------------------------------
@@ -194,16 +211,29 @@ template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void PairSPHLSMFl
 void PairSPHLSMFluid::eos_all(int nall)
 {
   const double *rho = atom->dvector[irho];
+  double **x = atom->x;
+  double **v = atom->v;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
   const int *type = atom->type;
   for (int i = 0; i < nall; i++) {
     const int t = type[i];
+    prole[i] = roles[t];
     if (roles[t] != phys::ROLE_NONE) {
       prho2[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]) / (rho[i] * rho[i]);
       soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
+      smass[i] = phys::sph_mass(rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
     } else
-      prho2[i] = soundspeed[i] = 0.0;
+      prho2[i] = soundspeed[i] = smass[i] = 0.0;
     drho[i] = viscmax[i] = 0.0;
     xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
+    double *const pi = packed + NPACK * i;
+    for (int d = 0; d < 3; d++) {
+      pi[d] = x[i][d];
+      pi[3 + d] = v[i][d];
+    }
+    pi[6] = rho[i];
+    pi[7] = prho2[i];
   }
 }
 
@@ -413,7 +443,7 @@ void PairSPHLSMFluid::init_style()
     rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
                    : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
                                                   : 0.0;
-  neighbor->add_request(this);
+  neighbor->add_request(this, NeighConst::REQ_FULL);    // gather: see compute_pairs
 }
 
 /* ---------------------------------------------------------------------- */
@@ -540,37 +570,6 @@ void PairSPHLSMFluid::unpack_forward_comm(int n, int first, double *buf)
 
 /* ---------------------------------------------------------------------- */
 
-int PairSPHLSMFluid::pack_reverse_comm(int n, int first, double *buf)
-{
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    buf[m++] = drho[i];
-    buf[m++] = xsph[i][0];
-    buf[m++] = xsph[i][1];
-    buf[m++] = xsph[i][2];
-    buf[m++] = viscmax[i];
-  }
-  return m;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void PairSPHLSMFluid::unpack_reverse_comm(int n, int *list, double *buf)
-{
-  int m = 0;
-  for (int i = 0; i < n; i++) {
-    const int j = list[i];
-    drho[j] += buf[m++];
-    xsph[j][0] += buf[m++];
-    xsph[j][1] += buf[m++];
-    xsph[j][2] += buf[m++];
-    viscmax[j] = MAX(viscmax[j], buf[m]);
-    m++;
-  }
-}
-
-/* ---------------------------------------------------------------------- */
-
 void *PairSPHLSMFluid::extract(const char *str, int &dim)
 {
   dim = 1;
@@ -585,5 +584,5 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 
 double PairSPHLSMFluid::memory_usage()
 {
-  return Pair::memory_usage() + 7.0 * nmax * sizeof(double);
+  return Pair::memory_usage() + (8.0 + NPACK) * nmax * sizeof(double) + nmax * sizeof(int);
 }

@@ -36,8 +36,6 @@ class PairSPHLSMFluid : public Pair {
   void write_data_all(FILE *) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
-  int pack_reverse_comm(int, int, double *) override;
-  void unpack_reverse_comm(int, int *, double *) override;
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
@@ -72,13 +70,16 @@ class PairSPHLSMFluid : public Pair {
   int irho;                      // index of d_rho
   int nmax;
   double *prho2;                 // P / rho^2 per atom
-  int comm_phase;                // 0: forward rho; reverse: drho, xsph, viscmax
+  double *smass;                 // per atom: its mass in SPH sums (phys::sph_mass)
+  int *prole;                    // per atom: the role of its type
+  static constexpr int NPACK = 8;    // x, v, rho, P/rho^2 of an atom, side by side: one cache line a neighbour
+  double *packed;                // per atom: NPACK values (eos_all)
 
   void allocate();
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
-  template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> void compute_pairs();
+  template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL, int VIRIAL> void compute_pairs();
 };
 
 }    // namespace LAMMPS_NS

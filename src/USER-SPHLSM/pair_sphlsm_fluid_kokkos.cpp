@@ -73,6 +73,9 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
   d_viscmax = k_viscmax.template view<DeviceType>();
   d_soundspeed = k_soundspeed.template view<DeviceType>();
   d_prho2 = k_prho2.template view<DeviceType>();
+  d_packed = Kokkos::View<double **, Kokkos::LayoutRight, DeviceType>("sphlsm/fluid:packed", nmax, NPACK);
+  d_smass = Kokkos::View<double *, DeviceType>("sphlsm/fluid:smass", nmax);
+  d_prole = Kokkos::View<int *, DeviceType>("sphlsm/fluid:prole", nmax);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -129,6 +132,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   rmass_flag = atom->rmass_flag;
   irho_kk = irho;
   cutsq_kk = 4.0 * params.h * params.h;
+  pair_table = phys::sph_pair_table<double>();
   vflag_global_on = vflag_global;
   vflag_atom_on = vflag_atom;
 
@@ -182,15 +186,25 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_
 template <class DeviceType>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidEOS, const int &i) const
 {
-  const TypeProps &p = d_props(type(i));
+  const int t = type(i);
+  const TypeProps &p = d_props(t);
   const double rho = dvector(irho_kk, i);
   const bool sph = p.role != phys::ROLE_NONE;
   d_prho2(i) = sph ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
   d_soundspeed(i) = sph ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
+  d_smass(i) = sph ? phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass) : 0.0;
+  d_prole(i) = p.role;
+  for (int d = 0; d < 3; d++) {
+    d_packed(i, d) = x(i, d);
+    d_packed(i, 3 + d) = v(i, d);
+  }
+  d_packed(i, 6) = sph ? rho : 1.0;    // an atom without SPH is dropped by the pair loop's selects
+  d_packed(i, 7) = d_prho2(i);
 }
 
 /* ----------------------------------------------------------------------
-   particle i and all its neighbours (full list)
+   particle i and all its neighbours (full list); the inner loop as the plain
+   style's (compute_pairs): no branches, a SIMD loop on CPUs
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
@@ -199,55 +213,65 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
     TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH, REPEL>, const int &ii, EV_FLOAT &ev) const
 {
   const int i = d_ilist(ii);
-  const int itype = type(i);
-  const TypeProps &pi = d_props(itype);
-  double fx = 0.0, fy = 0.0, fz = 0.0, drho_i = 0.0, vmax = 0.0, xs[3] = {0.0, 0.0, 0.0};
-  if (pi.role != phys::ROLE_NONE) {
-    const phys::FluidParticle<double> a = {dvector(irho_kk, i), d_prho2(i), d_soundspeed(i),
-                                           phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(itype)),
-                                                          pi.mass_scale, pi.fixed_mass),
-                                           v(i, 0), v(i, 1), v(i, 2)};
+  const int ri = d_prole(i);
+  double fx = 0.0, fy = 0.0, fz = 0.0, dr = 0.0, vmax = 0.0, xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;
+  double w0 = 0.0, w1 = 0.0, w2 = 0.0, w3 = 0.0, w4 = 0.0, w5 = 0.0;
+  if (ri != phys::ROLE_NONE) {
+    const double *const interacts = pair_table.interacts + phys::SPH_NROLES * ri;
+    const double *const diffuses = pair_table.diffuses + phys::SPH_NROLES * ri;
+    const double *const repels = pair_table.repels + phys::SPH_NROLES * ri;
+    const phys::FluidParticle<double> a = {d_packed(i, 6), d_packed(i, 7), d_soundspeed(i), d_smass(i),
+                                           d_packed(i, 3), d_packed(i, 4), d_packed(i, 5)};
+    const double xi = d_packed(i, 0), yi = d_packed(i, 1), zi = d_packed(i, 2);
+    const double cut2 = cutsq_kk;
     const int jnum = d_numneigh(i);
+    SPHLSM_SIMD(reduction(+ : fx, fy, fz, dr, xs0, xs1, xs2, w0, w1, w2, w3, w4, w5) reduction(max : vmax))
     for (int jj = 0; jj < jnum; jj++) {
       const int j = d_neighbors(i, jj) & NEIGHMASK;
-      const int jtype = type(j);
-      const TypeProps &pj = d_props(jtype);
-      if (!phys::sph_interacts(pi.role, pj.role)) continue;
-      const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
+      const double delx = xi - d_packed(j, 0), dely = yi - d_packed(j, 1), delz = zi - d_packed(j, 2);
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsq_kk) continue;
-      const phys::FluidParticle<double> b = {dvector(irho_kk, j), d_prho2(j), d_soundspeed(j),
-                                             phys::sph_mass(rmass_flag ? double(rmass(j)) : double(mass(jtype)),
-                                                            pj.mass_scale, pj.fixed_mass),
-                                             v(j, 0), v(j, 1), v(j, 2)};
+      const int rj = d_prole(j);
+      const bool in = (rsq < cut2) & (interacts[rj] > 0.5);
+      const phys::FluidParticle<double> b = {d_packed(j, 6), d_packed(j, 7), d_soundspeed(j), d_smass(j),
+                                             d_packed(j, 3), d_packed(j, 4), d_packed(j, 5)};
       const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          params, a, b, delx, dely, delz, rsq, phys::sph_diffuses(pi.role, pj.role), phys::sph_repels(pi.role, pj.role));
-      fx += out.fx;
-      fy += out.fy;
-      fz += out.fz;
-      drho_i += out.drho_a;
+          params, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > 0.5, repels[rj] > 0.5);
+      fx += in ? out.fx : 0.0;
+      fy += in ? out.fy : 0.0;
+      fz += in ? out.fz : 0.0;
+      dr += in ? out.drho_a : 0.0;
       if (XSPH) {
-        xs[0] += out.xw_a * (b.vx - a.vx);
-        xs[1] += out.xw_a * (b.vy - a.vy);
-        xs[2] += out.xw_a * (b.vz - a.vz);
+        xs0 += in ? out.xw_a * (b.vx - a.vx) : 0.0;
+        xs1 += in ? out.xw_a * (b.vy - a.vy) : 0.0;
+        xs2 += in ? out.xw_a * (b.vz - a.vz) : 0.0;
       }
-      vmax = out.visc_rate > vmax ? out.visc_rate : vmax;
-      if (EVFLAG) {
-        const double vv[6] = {0.5 * delx * out.fx, 0.5 * dely * out.fy, 0.5 * delz * out.fz,
-                              0.5 * delx * out.fy, 0.5 * delx * out.fz, 0.5 * dely * out.fz};
-        for (int k = 0; k < 6; k++) {
-          if (vflag_global_on) ev.v[k] += vv[k];
-          if (vflag_atom_on) d_vatom(i, k) += vv[k];
-        }
+      const double vrate = in ? out.visc_rate : 0.0;
+      vmax = vrate > vmax ? vrate : vmax;
+      if (EVFLAG) {    // half of each pair's virial
+        w0 += in ? delx * out.fx : 0.0;
+        w1 += in ? dely * out.fy : 0.0;
+        w2 += in ? delz * out.fz : 0.0;
+        w3 += in ? delx * out.fy : 0.0;
+        w4 += in ? delx * out.fz : 0.0;
+        w5 += in ? dely * out.fz : 0.0;
       }
     }
   }
   f(i, 0) += fx;
   f(i, 1) += fy;
   f(i, 2) += fz;
-  d_drho(i) = drho_i;
+  d_drho(i) = dr;
   d_viscmax(i) = vmax;
-  for (int d = 0; d < 3; d++) d_xsph(i, d) = xs[d];
+  d_xsph(i, 0) = xs0;
+  d_xsph(i, 1) = xs1;
+  d_xsph(i, 2) = xs2;
+  if (EVFLAG) {
+    const double vv[6] = {0.5 * w0, 0.5 * w1, 0.5 * w2, 0.5 * w3, 0.5 * w4, 0.5 * w5};
+    for (int k = 0; k < 6; k++) {
+      if (vflag_global_on) ev.v[k] += vv[k];
+      if (vflag_atom_on) d_vatom(i, k) += vv[k];
+    }
+  }
 }
 
 /* ---------------------------------------------------------------------- */

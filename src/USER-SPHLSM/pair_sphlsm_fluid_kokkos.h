@@ -85,6 +85,12 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typename AT::t_int_1d d_sendlist;
   typename AT::t_double_1d_um v_buf;
 
+  // per atom, filled by the EOS pass: x, v, rho, P/rho^2 side by side (as the plain style's packed), SPH mass, role
+  Kokkos::View<double **, Kokkos::LayoutRight, DeviceType> d_packed;
+  Kokkos::View<double *, DeviceType> d_smass;
+  Kokkos::View<int *, DeviceType> d_prole;
+  SPHLSM_NS::phys::SPHPairTable<double> pair_table;
+
   int nlocal, rmass_flag, first, irho_kk;
   int vflag_global_on, vflag_atom_on;
   double cutsq_kk;

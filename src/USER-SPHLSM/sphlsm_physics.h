@@ -25,6 +25,16 @@
 
 #include <cmath>
 
+/// SPHLSM_SIMD(clauses): `#pragma omp simd clauses` before a pair loop on CPUs
+/// (the loops are branch-free for it; -fopenmp-simd enables it); nothing in
+/// GPU code, where one thread takes one particle.
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
+#define SPHLSM_SIMD(clauses)
+#else
+#define SPHLSM_PRAGMA(x) _Pragma(#x)
+#define SPHLSM_SIMD(clauses) SPHLSM_PRAGMA(omp simd clauses)
+#endif
+
 namespace SPHLSM_NS {
 namespace phys {
 
@@ -291,15 +301,16 @@ namespace phys {
   /// (Monaghan & Lattanzio 1985): a = 10/(7 pi h^2), 1/(pi h^3).
   template <class T, int KERNEL> SPHLSM_INLINE KernelOut<T> sph_kernel_q(T q, T a, T hinv)
   {
-    if (q >= T(2)) return {T(0), T(0)};
+    // no branches, only selects: zero beyond q = 2 by clamping, so SIMD loops vectorise
     if (KERNEL == KERNEL_WENDLAND) {
-      const T u = T(1) - T(0.5) * q, u3 = u * u * u;
+      const T u0 = T(1) - T(0.5) * q, u = u0 > T(0) ? u0 : T(0), u3 = u * u * u;
       // dW/dr = -5 a q u^3 / h, so (dW/dr)/r = -5 a u^3 / h^2
       return {a * u3 * u * (T(2) * q + T(1)), T(-5) * a * u3 * hinv * hinv};
     }
-    if (q < T(1)) return {a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), a * (T(-3) + T(2.25) * q) * hinv * hinv};
-    const T u = T(2) - q;
-    return {a * T(0.25) * u * u * u, q > T(0) ? a * T(-0.75) * u * u * hinv * hinv / q : T(0)};
+    const T u0 = T(2) - q, u = u0 > T(0) ? u0 : T(0);
+    const T w_in = a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), fac_in = a * (T(-3) + T(2.25) * q) * hinv * hinv;
+    const T w_out = a * T(0.25) * u * u * u, fac_out = q > T(0) ? a * T(-0.75) * u * u * hinv * hinv / q : T(0);
+    return {q < T(1) ? w_in : w_out, q < T(1) ? fac_in : fac_out};
   }
 
   /// The kernel at distance r (any kernel, for probes and tests).
@@ -366,6 +377,27 @@ namespace phys {
     return (role_a == ROLE_FLUID && role_b == ROLE_BOUNDARY) || (role_a == ROLE_BOUNDARY && role_b == ROLE_FLUID);
   }
 
+  /// The three pair rules above as tables indexed by SPH_NROLES role_a + role_b,
+  /// 1 or 0 in the loop's scalar type: a SIMD loop reads them and compares
+  /// (a vector mask) instead of branching.
+  constexpr int SPH_NROLES = 4;
+
+  template <class T> struct SPHPairTable {
+    T interacts[SPH_NROLES * SPH_NROLES], diffuses[SPH_NROLES * SPH_NROLES], repels[SPH_NROLES * SPH_NROLES];
+  };
+
+  template <class T> inline SPHPairTable<T> sph_pair_table()
+  {
+    SPHPairTable<T> t;
+    for (int a = 0; a < SPH_NROLES; a++)
+      for (int b = 0; b < SPH_NROLES; b++) {
+        t.interacts[SPH_NROLES * a + b] = sph_interacts(a, b) ? T(1) : T(0);
+        t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b) ? T(1) : T(0);
+        t.repels[SPH_NROLES * a + b] = sph_repels(a, b) ? T(1) : T(0);
+      }
+    return t;
+  }
+
   /// Monaghan's (1994) repulsive boundary force, here beside the dynamic
   /// boundary's pressure: the force on a is c (x_a - x_b) with
   ///   c = mu D ((r0/r)^12 - (r0/r)^4) / r^2  for r < r0, else 0,
@@ -377,9 +409,8 @@ namespace phys {
   /// lattice has no minimum at its surface).
   template <class T> SPHLSM_INLINE T sph_repulsion(T rsq, T d, T r0sq, T ma, T mb)
   {
-    if (rsq >= r0sq) return T(0);
     const T s2 = r0sq / rsq, s4 = s2 * s2;
-    return T(2) * ma * mb / (ma + mb) * d * (s4 * s4 * s4 - s4) / rsq;
+    return rsq < r0sq ? T(2) * ma * mb / (ma + mb) * d * (s4 * s4 * s4 - s4) / rsq : T(0);
   }
 
   /// The mass a particle has in SPH sums: `fixed` (rho0 times the volume it
@@ -449,9 +480,9 @@ namespace phys {
     // pressure (and artificial viscosity) act along grad W
     T coef = -mm * (a.prho2 + b.prho2);
     const T mu = prm.h * vr * inv_r2;
-    if (VISC == VISC_ARTIFICIAL && vr < T(0)) coef += mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
+    if (VISC == VISC_ARTIFICIAL) coef += vr < T(0) ? mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum : T(0);
     T cdel = coef * k.fac;    // the force is cdel (x_a - x_b)
-    if (REPEL && repel) cdel += sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass);
+    if (REPEL) cdel += repel ? sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass) : T(0);
     out.fx = cdel * delx;
     out.fy = cdel * dely;
     out.fz = cdel * delz;
@@ -464,10 +495,10 @@ namespace phys {
     const T vdw = vr * k.fac;    // v_ab . grad_a W_ab (= v_ba . grad_b W_ba)
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
-    if (DIFF == DIFF_MOLTENI && diffuse) {
+    if (DIFF == DIFF_MOLTENI) {
       const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
-      out.drho_a += d * b.mass / b.rho;
-      out.drho_b -= d * a.mass / a.rho;
+      out.drho_a += diffuse ? d * b.mass / b.rho : T(0);
+      out.drho_b -= diffuse ? d * a.mass / a.rho : T(0);
     }
     if (XSPH) {
       out.xw_a = T(2) * b.mass * k.w * inv_rhosum;
@@ -526,6 +557,27 @@ namespace phys {
     v[0] = omega * (a[1] * e[2] - a[2] * e[1]);
     v[1] = omega * (a[2] * e[0] - a[0] * e[2]);
     v[2] = omega * (a[0] * e[1] - a[1] * e[0]);
+  }
+
+  /// A prescribed motion of boundary particles (fix sphlsm/integrate rotate,
+  /// linear, wiggle): a rotation about the axis through p along the unit
+  /// vector a at omega, then a translation at vel and an oscillation of
+  /// amplitude amp at angular frequency wfreq (2 pi / period; 0: none).
+  template <class T> struct Motion {
+    T p[3], a[3], omega, vel[3], amp[3], wfreq;
+  };
+
+  /// Position r and velocity v, t after the origin, of the particle that
+  /// started at r0: r = p + R(omega t)(r0 - p) + vel t + amp sin(wfreq t),
+  /// v = omega a x (R(omega t)(r0 - p)) + vel + amp wfreq cos(wfreq t).
+  template <class T> SPHLSM_INLINE void prescribed_motion(const Motion<T> &m, T t, const T r0[3], T r[3], T v[3])
+  {
+    rotate_about(m.p, m.a, m.omega, t, r0, r, v);
+    const T s = sin(m.wfreq * t), c = cos(m.wfreq * t);
+    for (int k = 0; k < 3; k++) {
+      r[k] += m.vel[k] * t + m.amp[k] * s;
+      v[k] += m.vel[k] + m.amp[k] * m.wfreq * c;
+    }
   }
 
   /// Symplectic predictor of DualSPHysics for one component of one particle:
