@@ -124,7 +124,7 @@ def test_fixed_step_above_the_limit_warns(mode, dt, warned):
 
 
 # ---------------------------------------------------------------------------
-# rotate: boundary particles on a prescribed rotation (a rotor), with the
+# rotate (linear, wiggle): boundary particles on a prescribed motion (a rotor), with the
 # variable time step (fix move cannot: LAMMPS forbids it a changing step)
 
 P, OMEGA = (0.3, 0.15, 0.0), 20.0    # rad/s about z
@@ -183,6 +183,38 @@ def test_rotate_restart(mode, tmp_path):
     res = harness.run(mode, again, atoms=["x", "v"]).check()
     assert np.abs(res["x"] - whole["x"]).max() <= 1e-12
     assert np.abs(res["v"] - whole["v"]).max() <= 1e-9
+
+
+VEL, AMP, PERIOD = (0.5, -0.2, 0.0), (0.0, 0.01, 0.0), 0.01
+
+
+def test_linear_and_wiggle_combine_with_the_rotation(mode, blade_start):
+    """rotate, linear and wiggle on one group: x = P + R(x0 - P) + V t + A sin(2 pi t/T), exactly,
+    and v its derivative, after 200 variable steps (plain, kk, 2 ranks)."""
+    x0, blade = blade_start
+    motion = (f" linear blade {VEL[0]} {VEL[1]} {VEL[2]}"
+              f" wiggle blade {AMP[0]} {AMP[1]} {AMP[2]} {PERIOD}")
+    cmds = [c + motion if c.startswith("fix sph all") else c for c in rotor(["run 200"])]
+    res = harness.run(mode, cmds, atoms=["x", "v"], variables=["t"]).check()
+    t = res.variables["t"]
+    assert t > 0.5 * PERIOD                                 # more than half a wiggle
+    r, v = rotated(x0[blade], t)
+    w = 2 * np.pi / PERIOD
+    r = r + np.array(VEL) * t + np.array(AMP) * np.sin(w * t)
+    v = v + np.array(VEL) + np.array(AMP) * w * np.cos(w * t)
+    assert np.abs(res["x"][blade] - r).max() <= 1e-12
+    assert np.abs(res["v"][blade] - v).max() <= 1e-10
+
+
+@pytest.mark.parametrize("extra, message", [
+    (" linear water 1 0 0", "is not the group blade of the other motion keywords"),
+    (" wiggle blade 0 0.01 0 0", "wiggle period must be > 0"),
+    (" linear blade 1 0", "Illegal fix sphlsm/integrate linear"),
+])
+def test_motion_bad_input(extra, message):
+    cmds = [c + extra if c.startswith("fix sph all") else c for c in rotor(["run 0"])]
+    res = harness.run("plain", cmds)
+    assert res.error is not None and message in res.error, res.error
 
 
 @pytest.mark.parametrize("change, message", [

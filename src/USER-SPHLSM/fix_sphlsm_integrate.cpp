@@ -42,7 +42,7 @@ static constexpr double BIG = 1.0e300;
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
     phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1), rotbit(0),
-    rot_p{0.0, 0.0, 0.0}, rot_a{0.0, 0.0, 1.0}, rot_omega(0.0), rot_t0(-1.0), ix0(-1)
+    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, rot_t0(-1.0), ix0(-1)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -82,16 +82,34 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       if (strcmp(arg[iarg], "dtmin") == 0) dtmin = value;
       else dtmax = value;
       iarg += 2;
-    } else if (strcmp(arg[iarg], "rotate") == 0) {
-      if (iarg + 9 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate rotate", error);
+    } else if (strcmp(arg[iarg], "rotate") == 0 || strcmp(arg[iarg], "linear") == 0 ||
+               strcmp(arg[iarg], "wiggle") == 0) {
+      // one group moves: rotate, linear and wiggle combine (phys::prescribed_motion)
+      const std::string kw = arg[iarg];
+      const int nval = kw == "rotate" ? 7 : kw == "linear" ? 3 : 4;
+      if (iarg + 2 + nval > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate " + kw, error);
+      if (!rot_group.empty() && rot_group != arg[iarg + 1])
+        error->all(FLERR, iarg + 1, "Fix sphlsm/integrate {}: group {} is not the group {} of the other motion keywords "
+                   "(one group moves; rotate, linear and wiggle combine)", kw, arg[iarg + 1], rot_group);
       rot_group = arg[iarg + 1];
-      for (int k = 0; k < 3; k++) rot_p[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
-      for (int k = 0; k < 3; k++) rot_a[k] = utils::numeric(FLERR, arg[iarg + 5 + k], false, lmp);
-      rot_omega = utils::numeric(FLERR, arg[iarg + 8], false, lmp);
-      const double len = sqrt(rot_a[0] * rot_a[0] + rot_a[1] * rot_a[1] + rot_a[2] * rot_a[2]);
-      if (len == 0.0) error->all(FLERR, iarg + 5, "Fix sphlsm/integrate rotate axis must not be zero");
-      for (double &c : rot_a) c /= len;
-      iarg += 9;
+      double val[7];
+      for (int k = 0; k < nval; k++) val[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
+      if (kw == "rotate") {
+        const double len = sqrt(val[3] * val[3] + val[4] * val[4] + val[5] * val[5]);
+        if (len == 0.0) error->all(FLERR, iarg + 5, "Fix sphlsm/integrate rotate axis must not be zero");
+        for (int k = 0; k < 3; k++) {
+          motion.p[k] = val[k];
+          motion.a[k] = val[3 + k] / len;
+        }
+        motion.omega = val[6];
+      } else if (kw == "linear") {
+        for (int k = 0; k < 3; k++) motion.vel[k] = val[k];
+      } else {
+        if (val[3] <= 0.0) error->all(FLERR, iarg + 5, "Fix sphlsm/integrate wiggle period must be > 0, got {}", val[3]);
+        for (int k = 0; k < 3; k++) motion.amp[k] = val[k];
+        motion.wfreq = 2.0 * M_PI / val[3];
+      }
+      iarg += 2 + nval;
     } else if (strcmp(arg[iarg], "subcycle") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate subcycle", error);
       subcycle = utils::logical(FLERR, arg[iarg + 1], false, lmp);
@@ -156,7 +174,7 @@ void FixSPHLSMIntegrate::init()
   rotbit = 0;
   if (!rot_group.empty()) {
     const int igroup = group->find(rot_group);
-    if (igroup < 0) error->all(FLERR, "Fix sphlsm/integrate rotate: group {} does not exist", rot_group);
+    if (igroup < 0) error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} does not exist", rot_group);
     rotbit = group->bitmask[igroup];
     // its atoms must be boundary particles: the integrator moves no others by a prescribed motion
     int bad = 0, anybad = 0;
@@ -164,7 +182,7 @@ void FixSPHLSMIntegrate::init()
       if ((atom->mask[i] & rotbit) && (!(atom->mask[i] & groupbit) || !pair->is_boundary(atom->type[i]))) bad = 1;
     MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
     if (anybad)
-      error->all(FLERR, "Fix sphlsm/integrate rotate: group {} must hold boundary particles (pair_coeff ... boundary) "
+      error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} must hold boundary particles (pair_coeff ... boundary) "
                  "of the fix's group only", rot_group);
   }
   solidbit = 0;
@@ -183,7 +201,7 @@ void FixSPHLSMIntegrate::init()
 
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
-  if (rotbit) setup_rotation();
+  if (rotbit) setup_motion();
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
@@ -264,8 +282,8 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
     } else if (has_rho)
       rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
     if (has_rho) rho[i] = phys::sph_density_floor(rho[i], pair->density_floor(t));
-    if (pair->is_boundary(t)) {    // fixed, or rotated (the rotate keyword)
-      if (amask[i] & rotbit) phys::rotate_about(rot_p, rot_a, rot_omega, tnow - rot_t0, x0[i], x[i], v[i]);
+    if (pair->is_boundary(t)) {    // fixed, or moved (rotate, linear, wiggle)
+      if (amask[i] & rotbit) phys::prescribed_motion(motion, tnow - rot_t0, x0[i], x[i], v[i]);
       continue;
     }
     if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()
@@ -578,11 +596,11 @@ double FixSPHLSMIntegrate::now() const
 }
 
 /* ----------------------------------------------------------------------
-   the rotation's origin: the positions at the first setup (a restart keeps
-   them and the time); the velocities of the rotated particles from the start
+   the motion's origin: the positions at the first setup (a restart keeps
+   them and the time); the velocities of the moved particles from the start
 ------------------------------------------------------------------------- */
 
-void FixSPHLSMIntegrate::setup_rotation()
+void FixSPHLSMIntegrate::setup_motion()
 {
   double **x = atom->x, **v = atom->v, **x0 = atom->darray[ix0];
   const int *amask = atom->mask;
@@ -593,6 +611,6 @@ void FixSPHLSMIntegrate::setup_rotation()
     if (!(amask[i] & rotbit)) continue;
     if (origin)
       for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
-    phys::rotate_about(rot_p, rot_a, rot_omega, t, x0[i], x[i], v[i]);
+    phys::prescribed_motion(motion, t, x0[i], x[i], v[i]);
   }
 }

@@ -13,6 +13,7 @@ FixStyle(sphlsm/integrate,FixSPHLSMIntegrate);
 #define LMP_FIX_SPHLSM_INTEGRATE_H
 
 #include "fix.h"
+#include "sphlsm_physics.h"
 
 #include <string>
 #include <vector>
@@ -51,14 +52,14 @@ class FixSPHLSMIntegrate : public Fix {
   int subcycle;              // 1: the solid takes elastic sub-steps within the fluid step
   int solidbit;              // atoms of the sphlsm/solid fixes' groups
   int nsub;                  // sub-steps per symplectic step
-  // prescribed rotation of a group of boundary particles (rotate keyword)
+  // prescribed motion of a group of boundary particles (rotate, linear, wiggle keywords)
   int rotbit;                // its group's bit, 0: none
-  std::string rot_group;
-  double rot_p[3], rot_a[3], rot_omega;
+  std::string rot_group;     // the group of the prescribed motion (rotate, linear, wiggle)
+  SPHLSM_NS::phys::Motion<double> motion;
   double rot_t0;             // simulation time of its origin (< 0: not yet set)
   int ix0;                   // per-atom positions at the origin
   double now() const;        // simulation time at the end of the current LAMMPS step
-  void setup_rotation();
+  void setup_motion();
 
   virtual void predictor();
   virtual void corrector();

@@ -42,7 +42,7 @@ FixSPHLSMIntegrateKokkos<DeviceType>::FixSPHLSMIntegrateKokkos(LAMMPS *lmp, int 
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 {
-  atomKK->sync(Host, TYPE_MASK | MASK_MASK);    // the rotate group's check reads them
+  atomKK->sync(Host, TYPE_MASK | MASK_MASK);    // the motion group's check reads them
   FixSPHLSMIntegrate::init();
   kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
   if (!kpair)
@@ -50,7 +50,7 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 }
 
 /* ----------------------------------------------------------------------
-   the plain fix's setup sets the rotation's origin and velocities on the host
+   the plain fix's setup sets the motion's origin and velocities on the host
 ------------------------------------------------------------------------- */
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::setup(int vflag)
@@ -77,7 +77,8 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto dvector = atomKK->k_dvector.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
   auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
-  const Rotation rot = {{rot_p[0], rot_p[1], rot_p[2]}, {rot_a[0], rot_a[1], rot_a[2]}, rot_omega, now() - rot_t0};
+  const phys::Motion<double> mot = motion;
+  const double tmot = now() - rot_t0;
   const int rbit = rotbit;
   auto drho = kpair->d_drho;
   auto xsph = kpair->d_xsph;
@@ -97,11 +98,11 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
     } else if (has_rho)
       dvector(ir, i) = phys::sph_density_corrector(double(dvector(irn, i)), drho(i), double(dvector(ir, i)), dt);
     if (has_rho) dvector(ir, i) = phys::sph_density_floor(double(dvector(ir, i)), p.rho_floor);
-    if (p.role == phys::ROLE_BOUNDARY) {    // fixed, or rotated (the rotate keyword)
+    if (p.role == phys::ROLE_BOUNDARY) {    // fixed, or moved (rotate, linear, wiggle)
       if (mask(i) & rbit) {
         const double r0[3] = {x0(i, 0), x0(i, 1), x0(i, 2)};
         double r[3], w[3];
-        phys::rotate_about(rot.p, rot.a, rot.omega, rot.t, r0, r, w);
+        phys::prescribed_motion(mot, tmot, r0, r, w);
         for (int d = 0; d < 3; d++) {
           x(i, d) = r[d];
           v(i, d) = w[d];

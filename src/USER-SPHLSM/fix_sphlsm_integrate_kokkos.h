@@ -39,9 +39,6 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void corrector() override;
   void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
   template <int PHASE> void advance_kk();
-  struct Rotation {    // the rotate keyword, by value into the device loop
-    double p[3], a[3], omega, t;
-  };
   void sub_save() override;
   void sub_split() override;
   void sub_restart() override;
