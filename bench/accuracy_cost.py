@@ -12,7 +12,9 @@ table per case, its Pareto front (the points no other point beats in both
 error and time), the cheapest point that reaches 1 %, 5 % and 10 %, and the
 observed order of convergence with resolution (the slope of log error
 against log spacing over the resolution sweep); one PNG per case plots error
-against wall time, each point labelled.  Cases without a stored reference
+against wall time, each point labelled.  The precision case measures the
+bond style's accumulation modes (double, float, compensated float) on a
+stiff lattice against double.  Cases without a stored reference
 (the 3-D dam break's probes, the gate's displacements, the whale-turbine
 scene) report cost only.
 
@@ -113,6 +115,16 @@ CASES = {
     "gate2d": ("examples/gate/gate.py", "no stored experimental series: cost only", no_reference,
                [P("0.02 s", ["--tend", "0.02"], 0.001)],
                [P("0.4 s", ["--tend", "0.4"], 0.001)]),
+    # the seed's precision argument: force accumulation modes on a stiff lattice (the beam's modes act on a soft
+    # one, where the discretisation error hides them); time: the whole process, the double reference included;
+    # particle-steps/s: the mode's own timed steps
+    "precision": ("examples/precision/precision.py",
+                  "max |f - f_double| / max |f_double| on a stiff lattice (E = 0.8 GPa, L = 1 mm, 1 % random strain: forces to 40 N, cell model, or 500 N, paper model)",
+                  max_error("force_error_max"),
+                  [P(f"N=8 {m} {p}", ["--N", "8", "--model", m, "--precision", p, "--steps", "100"], 1e-3,
+                     option=True) for m in ("cell", "paper") for p in ("double", "float", "kahan")],
+                  [P(f"N={n} {m} {p}", ["--N", str(n), "--model", m, "--precision", p, "--steps", "500"], 1e-3,
+                     option=True) for n in (12, 24) for m in ("cell", "paper") for p in ("double", "float", "kahan")]),
     "whale-turbine": ("examples/whale-turbine/whale_turbine.py", "no reference (a demonstration scene): cost only",
                       no_reference,
                       [P("dp=0.2 0.03 s", ["--quick", "--tend", "0.03"], 0.2)],
