@@ -14,6 +14,8 @@ Metrics (ratio = ours/peer, higher is better):
     second counted as DualSPHysics does, (pairs within the support) x (force
     evaluations) / wall time; our symplectic step evaluates forces twice
     (two LAMMPS steps), the peer's once per step;
+  pairs_per_s_*_float, *_kahan: the same with pair_style sphlsm/fluid
+    precision float / kahan (the peer in double);
   particle_steps_per_s_*: particles x full time steps / wall time;
   cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
   scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k).
@@ -103,18 +105,22 @@ def main():
     if a.quick:
         a.n, a.steps, a.reps = 16, 20, 1
     n, steps = a.n, a.steps
-    main_tasks = [["ours", n, False, "viscosity laminar 1e-6", "xsph 0.5", steps],
-                  ["peer", n, True, "", "", steps]]
+    ours = [[f"ours{p}", n, False, f"viscosity laminar 1e-6{' precision ' + p[1:] if p else ''}", "xsph 0.5", steps]
+            for p in ("", "_float", "_kahan")]
+    main_tasks = ours + [["peer", n, True, "", "", steps]]
     mpi = variant(main_tasks, a.reps, ranks=2)
-    kk = variant(main_tasks[:1], a.reps, kk=True)
+    kk = variant(ours, a.reps, kk=True)
     npairs, natoms = pairs_within(n), n ** 3
     metrics = []
-    # per LAMMPS step: ours evaluates forces once (half a symplectic step), the peer once (a full step)
-    for label, ours in (("plain_2ranks", mpi["ours"]), ("kk_2threads", kk["ours"])):
-        metrics.append({"name": f"pairs_per_s_{label}", "ours": npairs / ours, "peer": npairs / mpi["peer"],
-                        "unit": "pair interactions/s"})
-        metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * ours),
-                        "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})
+    # per LAMMPS step: ours evaluates forces once (half a symplectic step), the peer once (a full step);
+    # the goal's metrics are the double ones, the float and compensated-float pair loops (precision) beside them
+    for prec in ("", "_float", "_kahan"):
+        for label, res in (("plain_2ranks", mpi), ("kk_2threads", kk)):
+            metrics.append({"name": f"pairs_per_s_{label}{prec}", "ours": npairs / res["ours" + prec],
+                            "peer": npairs / mpi["peer"], "unit": "pair interactions/s"})
+            if not prec:
+                metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * res["ours"]),
+                                "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})
 
     # cost of the optional terms: plain, 1 rank, time per step with the term off / on
     nc = max(12, n // 2)

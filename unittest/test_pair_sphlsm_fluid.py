@@ -113,8 +113,25 @@ def test_modes_agree(mode, box_plain):
     assert np.abs(res["f"] - box_plain["f"]).max() <= 1e-10 * np.abs(box_plain["f"]).max()
 
 
+@pytest.mark.parametrize("precision", ["float", "kahan"])
+def test_single_precision_close_to_double(mode, box_plain, precision, record_property):
+    """precision float / kahan: the pair loop in float (compensated sums with kahan) gives the double
+    forces to float accuracy (the block's positions are 0.08 m, float resolves 5e-9 m of them), not to
+    double's; momentum is conserved to float accuracy only (each pair is evaluated from both ends)."""
+    cmds = [c + f" precision {precision}" if c.startswith("pair_style sphlsm/fluid") else c for c in periodic_box(3)]
+    res = harness.run(mode, cmds, atoms=["f"]).check()
+    ref = box_plain["f"]
+    err = np.abs(res["f"] - ref).max() / np.abs(ref).max()
+    record_property(f"rel_force_error_{precision}", err)
+    print(f"\n{precision} ({mode}): max |f - f_double| / max |f_double| = {err:.2e}")
+    assert 1e-9 < err < 1e-4    # float, not double, and within a few hundred float epsilons
+    assert np.abs(res["f"].sum(axis=0)).max() <= 1e-5 * np.abs(res["f"]).sum()
+
+
 @pytest.mark.parametrize("change, message", [
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0"), "smoothing length h must be > 0, got 0"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 precision half"),
+     "precision must be double, float or kahan, got half"),
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid -1"), "must be > 0, got -1"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000.0 0"), "speed of sound c0 must be > 0, got 0"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * -5 20"), "rest density rho0 must be > 0, got -5"),

@@ -34,10 +34,10 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), nmax(0), prho2(nullptr), smass(nullptr), prole(nullptr), packed(nullptr)
+    irho(-1), nmax(0), prho2(nullptr), prole(nullptr), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0, 0.0, 0.0};
+            0, 0.0, 0.0, phys::PREC_DOUBLE};
   comm_forward = 1;
   no_virial_fdotr_compute = 1;    // full list: the virial from the pair terms
   restartinfo = 1;
@@ -67,9 +67,9 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
   memory->destroy(prho2);
-  memory->destroy(smass);
   memory->destroy(prole);
   memory->destroy(packed);
+  memory->destroy(packed_f);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -87,12 +87,12 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->create(viscmax, nmax, "pair:viscmax");
   memory->create(soundspeed, nmax, "pair:soundspeed");
   memory->create(prho2, nmax, "pair:prho2");
-  memory->destroy(smass);
   memory->destroy(prole);
-  memory->create(smass, nmax, "pair:smass");
-  memory->create(prole, nmax, "pair:prole");
   memory->destroy(packed);
-  memory->create(packed, NPACK * nmax, "pair:packed");
+  memory->destroy(packed_f);
+  memory->create(prole, nmax, "pair:prole");
+  if (params.precision == phys::PREC_DOUBLE) memory->create(packed, phys::SPH_NPACK * nmax, "pair:packed");
+  else memory->create(packed_f, phys::SPH_NPACK * nmax, "pair:packed_f");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -109,96 +109,49 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   comm->forward_comm(this);
   eos_all(nall);
 
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on, auto repel) {
-    constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
-    constexpr int X = decltype(xsph_on)::value, R = decltype(repel)::value;
-    if (vflag_either) compute_pairs<K, V, D, X, R, 1>();
-    else compute_pairs<K, V, D, X, R, 0>();
+  phys::sph_dispatch(params, [&](auto variant) {
+    if (vflag_either) compute_pairs<decltype(variant), 1>();
+    else compute_pairs<decltype(variant), 0>();
   });
 }
 
 /* ----------------------------------------------------------------------
-   the pair loop of one compiled variant (kernel, viscosity, diffusion, XSPH,
-   repulsion, virial): every particle gathers over its full neighbour list
-   (no writes to neighbours, so the inner loop is one SIMD loop; each pair is
-   evaluated from both ends, as the /kk form does)
+   the pair loop of one compiled variant (arithmetic, kernel, viscosity,
+   diffusion, XSPH, repulsion, virial): every particle gathers over its full
+   neighbour list (phys::sph_fluid_row, the same loop as the /kk form's)
 ------------------------------------------------------------------------- */
 
-template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
+template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
 {
-  const double *const pk = packed;
+  using T = typename Var::real;
+  const T *const pk = packed_as<T>();
   double **f = atom->f;
-  const double cut2 = 4.0 * params.h * params.h;
-  const phys::FluidParams<double> prm = params;
-  const phys::SPHPairTable<double> table = phys::sph_pair_table<double>();
-
+  const phys::FluidParams<T> prm = phys::fluid_params_as<T>(params);
+  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>();
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  const long n = nmax;
+  const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const int ri = prole[i];
-    if (ri == phys::ROLE_NONE) continue;
-    const double *const interacts = table.interacts + phys::SPH_NROLES * ri;
-    const double *const diffuses = table.diffuses + phys::SPH_NROLES * ri;
-    const double *const repels = table.repels + phys::SPH_NROLES * ri;
-    const double *const pi = pk + NPACK * i;
-    const phys::FluidParticle<double> a = {pi[6], pi[7], soundspeed[i], smass[i], pi[3], pi[4], pi[5]};
-    const double xi = pi[0], yi = pi[1], zi = pi[2];
-    double fx = 0.0, fy = 0.0, fz = 0.0, dr = 0.0, xs0 = 0.0, xs1 = 0.0, xs2 = 0.0, vmax = 0.0;
-    double w0 = 0.0, w1 = 0.0, w2 = 0.0, w3 = 0.0, w4 = 0.0, w5 = 0.0;
+    if (prole[i] == phys::ROLE_NONE) continue;
     const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    // every neighbour is evaluated and the pairs out of reach or without SPH between them are dropped by
-    // selects: no branch in the loop, so it vectorises
-    SPHLSM_SIMD(reduction(+ : fx, fy, fz, dr, xs0, xs1, xs2, w0, w1, w2, w3, w4, w5) reduction(max : vmax))
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jp = NPACK * j;    // (indexed, not a pointer: GCC gathers only from base[index])
-      const double delx = xi - pk[jp], dely = yi - pk[jp + 1], delz = zi - pk[jp + 2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const int rj = prole[j];
-      const bool in = (rsq < cut2) & (interacts[rj] > 0.5);
-      const phys::FluidParticle<double> b = {pk[jp + 6], pk[jp + 7], soundspeed[j], smass[j], pk[jp + 3],
-                                             pk[jp + 4], pk[jp + 5]};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          prm, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > 0.5,
-          repels[rj] > 0.5);
-      fx += in ? out.fx : 0.0;
-      fy += in ? out.fy : 0.0;
-      fz += in ? out.fz : 0.0;
-      dr += in ? out.drho_a : 0.0;
-      if (XSPH) {
-        xs0 += in ? out.xw_a * (b.vx - a.vx) : 0.0;
-        xs1 += in ? out.xw_a * (b.vy - a.vy) : 0.0;
-        xs2 += in ? out.xw_a * (b.vz - a.vz) : 0.0;
-      }
-      const double vrate = in ? out.visc_rate : 0.0;
-      vmax = vrate > vmax ? vrate : vmax;
-      if (VIRIAL) {    // half of each pair's virial, as ev_tally_xyz_full
-        w0 += in ? delx * out.fx : 0.0;
-        w1 += in ? dely * out.fy : 0.0;
-        w2 += in ? delz * out.fz : 0.0;
-        w3 += in ? delx * out.fy : 0.0;
-        w4 += in ? delx * out.fz : 0.0;
-        w5 += in ? dely * out.fz : 0.0;
-      }
+    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
+    const phys::FluidRowSums r =
+        phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, numneigh[i], neighbour, packed_value);
+    for (int d = 0; d < 3; d++) {
+      f[i][d] += r.f[d];
+      xsph[i][d] = r.xsph[d];
     }
-    f[i][0] += fx;
-    f[i][1] += fy;
-    f[i][2] += fz;
-    drho[i] = dr;
-    xsph[i][0] = xs0;
-    xsph[i][1] = xs1;
-    xsph[i][2] = xs2;
-    viscmax[i] = vmax;
-    if (VIRIAL) {
-      const double w[6] = {0.5 * w0, 0.5 * w1, 0.5 * w2, 0.5 * w3, 0.5 * w4, 0.5 * w5};
+    drho[i] = r.drho;
+    viscmax[i] = r.viscmax;
+    if (VIRIAL) {    // half of each pair's virial (each pair is summed from both ends), as ev_tally_xyz_full
       for (int k = 0; k < 6; k++) {
-        if (vflag_global) virial[k] += w[k];
-        if (vflag_atom) vatom[i][k] += w[k];
+        if (vflag_global) virial[k] += 0.5 * r.virial[k];
+        if (vflag_atom) vatom[i][k] += 0.5 * r.virial[k];
       }
     }
   }
@@ -216,30 +169,32 @@ void PairSPHLSMFluid::eos_all(int nall)
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
   const int *type = atom->type;
+  const bool single = params.precision != phys::PREC_DOUBLE;
   for (int i = 0; i < nall; i++) {
     const int t = type[i];
-    prole[i] = roles[t];
+    double m = 0.0;
     if (roles[t] != phys::ROLE_NONE) {
       prho2[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]) / (rho[i] * rho[i]);
       soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
-      smass[i] = phys::sph_mass(rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
+      m = phys::sph_mass(rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
     } else
-      prho2[i] = soundspeed[i] = smass[i] = 0.0;
+      prho2[i] = soundspeed[i] = 0.0;
+    prole[i] = roles[t];
+    double row[phys::SPH_NPACK];
+    phys::sph_pack(row, x[i], v[i], rho[i], prho2[i], soundspeed[i], m, roles[t]);
+    for (int k = 0; k < phys::SPH_NPACK; k++) {
+      const long at = phys::sph_packed_index(nmax, i, k);
+      if (single) packed_f[at] = float(row[k]);
+      else packed[at] = row[k];
+    }
     drho[i] = viscmax[i] = 0.0;
     xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
-    double *const pi = packed + NPACK * i;
-    for (int d = 0; d < 3; d++) {
-      pi[d] = x[i][d];
-      pi[3 + d] = v[i][d];
-    }
-    pi[6] = rho[i];
-    pi[7] = prho2[i];
   }
 }
 
 /* ----------------------------------------------------------------------
    pair_style sphlsm/fluid h [kernel K] [viscosity laminar nu | artificial alpha | none] [delta d]
-                           [repulsion D r0]
+                           [repulsion D r0] [precision double|float|kahan]
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::settings(int narg, char **arg)
@@ -252,6 +207,8 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.nu0 = 1.0e-6;
   params.diffusion = phys::DIFF_NONE;
   params.repulsion = 0;
+  params.precision = phys::PREC_DOUBLE;
+  nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
   params.rep_d = params.rep_r0sq = 0.0;
   int iarg = 1;
   while (iarg < narg) {
@@ -299,6 +256,15 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       params.rep_r0sq = r0 * r0;
       params.repulsion = params.rep_d > 0.0 ? 1 : 0;
       iarg += 3;
+    } else if (strcmp(arg[iarg], "precision") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid precision", error);
+      if (strcmp(arg[iarg + 1], "double") == 0) params.precision = phys::PREC_DOUBLE;
+      else if (strcmp(arg[iarg + 1], "float") == 0) params.precision = phys::PREC_FLOAT;
+      else if (strcmp(arg[iarg + 1], "kahan") == 0) params.precision = phys::PREC_KAHAN;
+      else
+        error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid precision must be double, float or kahan, got {}",
+                   arg[iarg + 1]);
+      iarg += 2;
     } else
       error->all(FLERR, iarg, "Unknown pair_style sphlsm/fluid keyword {}", arg[iarg]);
   }
@@ -584,5 +550,6 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 
 double PairSPHLSMFluid::memory_usage()
 {
-  return Pair::memory_usage() + (8.0 + NPACK) * nmax * sizeof(double) + nmax * sizeof(int);
+  return Pair::memory_usage() + 7.0 * nmax * sizeof(double) + nmax * sizeof(int) +
+         phys::SPH_NPACK * nmax * (params.precision == phys::PREC_DOUBLE ? sizeof(double) : sizeof(float));
 }

@@ -16,6 +16,7 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 #include "sphlsm_physics.h"
 
 #include <string>
+#include <type_traits>
 
 namespace LAMMPS_NS {
 
@@ -70,16 +71,21 @@ class PairSPHLSMFluid : public Pair {
   int irho;                      // index of d_rho
   int nmax;
   double *prho2;                 // P / rho^2 per atom
-  double *smass;                 // per atom: its mass in SPH sums (phys::sph_mass)
   int *prole;                    // per atom: the role of its type
-  static constexpr int NPACK = 8;    // x, v, rho, P/rho^2 of an atom, side by side: one cache line a neighbour
-  double *packed;                // per atom: NPACK values (eos_all)
+  // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
+  double *packed;
+  float *packed_f;
+  template <class T> const T *packed_as() const
+  {
+    if constexpr (std::is_same_v<T, float>) return packed_f;
+    else return packed;
+  }
 
   void allocate();
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
-  template <int KERNEL, int VISC, int DIFF, int XSPH, int REPEL, int VIRIAL> void compute_pairs();
+  template <class Var, int VIRIAL> void compute_pairs();    // Var: a phys::SPHVariant
 };
 
 }    // namespace LAMMPS_NS

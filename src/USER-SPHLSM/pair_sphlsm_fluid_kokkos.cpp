@@ -73,9 +73,11 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
   d_viscmax = k_viscmax.template view<DeviceType>();
   d_soundspeed = k_soundspeed.template view<DeviceType>();
   d_prho2 = k_prho2.template view<DeviceType>();
-  d_packed = Kokkos::View<double **, Kokkos::LayoutRight, DeviceType>("sphlsm/fluid:packed", nmax, NPACK);
-  d_smass = Kokkos::View<double *, DeviceType>("sphlsm/fluid:smass", nmax);
-  d_prole = Kokkos::View<int *, DeviceType>("sphlsm/fluid:prole", nmax);
+  // the packed rows in the pair loop's arithmetic only
+  const bool single = params.precision != phys::PREC_DOUBLE;
+  npacked = nmax;
+  d_packed = decltype(d_packed)("sphlsm/fluid:packed", single ? 0 : phys::SPH_NPACK * npacked);
+  d_packed_f = decltype(d_packed_f)("sphlsm/fluid:packed_f", single ? phys::SPH_NPACK * npacked : 0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -133,6 +135,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   irho_kk = irho;
   cutsq_kk = 4.0 * params.h * params.h;
   pair_table = phys::sph_pair_table<double>();
+  pair_table_f = phys::sph_pair_table<float>();
+  params_f = phys::fluid_params_as<float>(params);
   vflag_global_on = vflag_global;
   vflag_atom_on = vflag_atom;
 
@@ -150,15 +154,12 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   copymode = 1;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
   EV_FLOAT ev;
-  phys::sph_dispatch(params, [&](auto kernel, auto visc, auto diff, auto xsph_on, auto repel) {
-    constexpr int K = decltype(kernel)::value, V = decltype(visc)::value, D = decltype(diff)::value;
-    constexpr int X = decltype(xsph_on)::value, R = decltype(repel)::value;
+  phys::sph_dispatch(params, [&](auto variant) {
+    using Var = decltype(variant);
     if (evflag)
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<1, K, V, D, X, R>>(0, inum), *this,
-                              ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 1>>(0, inum), *this, ev);
     else
-      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<0, K, V, D, X, R>>(0, inum), *this,
-                              ev);
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 0>>(0, inum), *this, ev);
   });
   copymode = 0;
 
@@ -192,14 +193,16 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const bool sph = p.role != phys::ROLE_NONE;
   d_prho2(i) = sph ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
   d_soundspeed(i) = sph ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
-  d_smass(i) = sph ? phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass) : 0.0;
-  d_prole(i) = p.role;
-  for (int d = 0; d < 3; d++) {
-    d_packed(i, d) = x(i, d);
-    d_packed(i, 3 + d) = v(i, d);
+  const double m = sph ? phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass)
+                       : 0.0;
+  const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, vi[3] = {v(i, 0), v(i, 1), v(i, 2)};
+  double row[phys::SPH_NPACK];
+  phys::sph_pack(row, xi, vi, rho, d_prho2(i), d_soundspeed(i), m, p.role);
+  for (int k = 0; k < phys::SPH_NPACK; k++) {
+    const long at = phys::sph_packed_index(npacked, i, k);
+    if (d_packed_f.extent(0) > 0) d_packed_f(at) = float(row[k]);
+    else d_packed(at) = row[k];
   }
-  d_packed(i, 6) = sph ? rho : 1.0;    // an atom without SPH is dropped by the pair loop's selects
-  d_packed(i, 7) = d_prho2(i);
 }
 
 /* ----------------------------------------------------------------------
@@ -208,68 +211,39 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL>
-KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(
-    TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH, REPEL>, const int &ii, EV_FLOAT &ev) const
+template <class Var, int EVFLAG>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidForce<Var, EVFLAG>,
+                                                                        const int &ii, EV_FLOAT &ev) const
 {
+  using T = typename Var::real;
   const int i = d_ilist(ii);
-  const int ri = d_prole(i);
-  double fx = 0.0, fy = 0.0, fz = 0.0, dr = 0.0, vmax = 0.0, xs0 = 0.0, xs1 = 0.0, xs2 = 0.0;
-  double w0 = 0.0, w1 = 0.0, w2 = 0.0, w3 = 0.0, w4 = 0.0, w5 = 0.0;
-  if (ri != phys::ROLE_NONE) {
-    const double *const interacts = pair_table.interacts + phys::SPH_NROLES * ri;
-    const double *const diffuses = pair_table.diffuses + phys::SPH_NROLES * ri;
-    const double *const repels = pair_table.repels + phys::SPH_NROLES * ri;
-    const phys::FluidParticle<double> a = {d_packed(i, 6), d_packed(i, 7), d_soundspeed(i), d_smass(i),
-                                           d_packed(i, 3), d_packed(i, 4), d_packed(i, 5)};
-    const double xi = d_packed(i, 0), yi = d_packed(i, 1), zi = d_packed(i, 2);
-    const double cut2 = cutsq_kk;
-    const int jnum = d_numneigh(i);
-    SPHLSM_SIMD(reduction(+ : fx, fy, fz, dr, xs0, xs1, xs2, w0, w1, w2, w3, w4, w5) reduction(max : vmax))
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = d_neighbors(i, jj) & NEIGHMASK;
-      const double delx = xi - d_packed(j, 0), dely = yi - d_packed(j, 1), delz = zi - d_packed(j, 2);
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const int rj = d_prole(j);
-      const bool in = (rsq < cut2) & (interacts[rj] > 0.5);
-      const phys::FluidParticle<double> b = {d_packed(j, 6), d_packed(j, 7), d_soundspeed(j), d_smass(j),
-                                             d_packed(j, 3), d_packed(j, 4), d_packed(j, 5)};
-      const auto out = phys::sph_fluid_pair<double, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          params, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > 0.5, repels[rj] > 0.5);
-      fx += in ? out.fx : 0.0;
-      fy += in ? out.fy : 0.0;
-      fz += in ? out.fz : 0.0;
-      dr += in ? out.drho_a : 0.0;
-      if (XSPH) {
-        xs0 += in ? out.xw_a * (b.vx - a.vx) : 0.0;
-        xs1 += in ? out.xw_a * (b.vy - a.vy) : 0.0;
-        xs2 += in ? out.xw_a * (b.vz - a.vz) : 0.0;
-      }
-      const double vrate = in ? out.visc_rate : 0.0;
-      vmax = vrate > vmax ? vrate : vmax;
-      if (EVFLAG) {    // half of each pair's virial
-        w0 += in ? delx * out.fx : 0.0;
-        w1 += in ? dely * out.fy : 0.0;
-        w2 += in ? delz * out.fz : 0.0;
-        w3 += in ? delx * out.fy : 0.0;
-        w4 += in ? delx * out.fz : 0.0;
-        w5 += in ? dely * out.fz : 0.0;
-      }
-    }
+  phys::FluidRowSums r = {{0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  const int *const nb = &d_neighbors(i, 0);    // i's row, whatever the layout (stride 1 on CPUs)
+  const long nstride = d_neighbors.stride(1);
+  const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
+  if constexpr (std::is_same_v<T, float>) {
+    const float *const pk = d_packed_f.data();    // raw pointers, as the plain form: the loop vectorises better
+    const long np = npacked;
+    const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+    if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
+      r = phys::sph_fluid_row<Var, EVFLAG>(params_f, pair_table_f, i, d_numneigh(i), neighbour, packed_value);
+  } else {
+    const double *const pk = d_packed.data();
+    const long np = npacked;
+    const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+    if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
+      r = phys::sph_fluid_row<Var, EVFLAG>(params, pair_table, i, d_numneigh(i), neighbour, packed_value);
   }
-  f(i, 0) += fx;
-  f(i, 1) += fy;
-  f(i, 2) += fz;
-  d_drho(i) = dr;
-  d_viscmax(i) = vmax;
-  d_xsph(i, 0) = xs0;
-  d_xsph(i, 1) = xs1;
-  d_xsph(i, 2) = xs2;
-  if (EVFLAG) {
-    const double vv[6] = {0.5 * w0, 0.5 * w1, 0.5 * w2, 0.5 * w3, 0.5 * w4, 0.5 * w5};
+  for (int d = 0; d < 3; d++) {
+    f(i, d) += r.f[d];
+    d_xsph(i, d) = r.xsph[d];
+  }
+  d_drho(i) = r.drho;
+  d_viscmax(i) = r.viscmax;
+  if (EVFLAG) {    // half of each pair's virial (each pair is summed from both ends)
     for (int k = 0; k < 6; k++) {
-      if (vflag_global_on) ev.v[k] += vv[k];
-      if (vflag_atom_on) d_vatom(i, k) += vv[k];
+      if (vflag_global_on) ev.v[k] += 0.5 * r.virial[k];
+      if (vflag_atom_on) d_vatom(i, k) += 0.5 * r.virial[k];
     }
   }
 }

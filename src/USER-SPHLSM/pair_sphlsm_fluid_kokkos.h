@@ -21,15 +21,16 @@ PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
 namespace LAMMPS_NS {
 
 struct TagSPHLSMFluidEOS {};
-template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> struct TagSPHLSMFluidForce {};
+template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
 
 /* ----------------------------------------------------------------------
-   One pass over a full neighbour list: every particle gathers its own
-   force, density rate, XSPH sum and time-step term, so nothing is written
-   with atomics and the result does not depend on thread scheduling (each
-   pair is evaluated from both sides).  The density of ghosts is exchanged
+   One pass over a full neighbour list (phys::sph_fluid_row, the plain
+   style's loop): every particle gathers its own force, density rate, XSPH
+   sum and time-step term, so nothing is written with atomics and the result
+   does not depend on thread scheduling (each pair is evaluated from both
+   sides).  The density of ghosts is exchanged
    on the device before the pass.
 ------------------------------------------------------------------------- */
 
@@ -56,9 +57,8 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   void unpack_forward_comm(int, int, double *) override;
 
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
-  template <int EVFLAG, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<EVFLAG, KERNEL, VISC, DIFF, XSPH, REPEL>, const int &,
-                                         EV_FLOAT &) const;
+  template <class Var, int EVFLAG>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<Var, EVFLAG>, const int &, EV_FLOAT &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 
@@ -85,11 +85,13 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typename AT::t_int_1d d_sendlist;
   typename AT::t_double_1d_um v_buf;
 
-  // per atom, filled by the EOS pass: x, v, rho, P/rho^2 side by side (as the plain style's packed), SPH mass, role
-  Kokkos::View<double **, Kokkos::LayoutRight, DeviceType> d_packed;
-  Kokkos::View<double *, DeviceType> d_smass;
-  Kokkos::View<int *, DeviceType> d_prole;
+  // per atom, filled by the EOS pass: what the pair loop reads (phys::sph_pack), in its arithmetic
+  Kokkos::View<double *, DeviceType> d_packed;    // phys::sph_packed_index(npacked, j, k)
+  Kokkos::View<float *, DeviceType> d_packed_f;
+  long npacked = 0;
   SPHLSM_NS::phys::SPHPairTable<double> pair_table;
+  SPHLSM_NS::phys::SPHPairTable<float> pair_table_f;
+  SPHLSM_NS::phys::FluidParams<float> params_f;
 
   int nlocal, rmass_flag, first, irho_kk;
   int vflag_global_on, vflag_atom_on;

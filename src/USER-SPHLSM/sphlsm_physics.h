@@ -34,6 +34,20 @@
 #define SPHLSM_PRAGMA(x) _Pragma(#x)
 #define SPHLSM_SIMD(clauses) SPHLSM_PRAGMA(omp simd clauses)
 #endif
+/// SPHLSM_ALWAYS_INLINE: on a lambda, inline it whatever its size (one in a SIMD loop must be).
+#if defined(__GNUC__) || defined(__clang__)
+#define SPHLSM_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SPHLSM_ALWAYS_INLINE
+#endif
+/// SPHLSM_UNROLL: unroll the short loop that follows completely (inside a SIMD loop).
+#if defined(__clang__) || defined(__CUDACC__)
+#define SPHLSM_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define SPHLSM_UNROLL _Pragma("GCC unroll 16")
+#else
+#define SPHLSM_UNROLL
+#endif
 
 namespace SPHLSM_NS {
 namespace phys {
@@ -46,18 +60,23 @@ namespace phys {
   /// summation): the seed accumulates its single-precision forces this way
   /// (section III, its ref. [19]).  Exact in double when T is double and
   /// COMPENSATED is false.
+  /// One step of a running sum s (with its compensation c): s += v, and the
+  /// part of v (or s) lost in the new s added to c if COMPENSATED (no branch:
+  /// SIMD loops keep one (s, c) per lane).
+  template <class T, bool COMPENSATED> SPHLSM_INLINE void sum_add(T &s, T &c, T v)
+  {
+    if (COMPENSATED) {
+      const T t = s + v;
+      c += (fabs(s) >= fabs(v)) ? (s - t) + v : (v - t) + s;
+      s = t;
+    } else
+      s += v;
+  }
+
   template <class T, bool COMPENSATED> struct Sum {
     T s, c;
     SPHLSM_INLINE Sum() : s(T(0)), c(T(0)) {}
-    SPHLSM_INLINE void add(T v)
-    {
-      if (COMPENSATED) {
-        const T t = s + v;
-        c += (fabs(s) >= fabs(v)) ? (s - t) + v : (v - t) + s;    // the part of v (or s) lost in t
-        s = t;
-      } else
-        s += v;
-    }
+    SPHLSM_INLINE void add(T v) { sum_add<T, COMPENSATED>(s, c, v); }
     SPHLSM_INLINE T value() const { return COMPENSATED ? s + c : s; }
   };
 
@@ -434,7 +453,17 @@ namespace phys {
     T hinv, norm;   ///< 1/h and the kernel's alpha_D
     int repulsion;  ///< 1: wall repulsion between fluid and boundary particles (sph_repulsion)
     T rep_d, rep_r0sq;  ///< its strength D (m^2/s^2) and range r0^2
+    int precision;  ///< PREC_DOUBLE, PREC_FLOAT or PREC_KAHAN: the pair loop's arithmetic (sph_fluid_row)
   };
+
+  enum SPHPrecision { PREC_DOUBLE = 0, PREC_FLOAT = 1, PREC_KAHAN = 2 };
+
+  /// The same parameters in another scalar type (the float pair loops).
+  template <class U, class T> inline FluidParams<U> fluid_params_as(const FluidParams<T> &p)
+  {
+    return {p.kernel, p.dim, p.viscosity, p.diffusion, p.xsph, U(p.h), U(p.nu0), U(p.alpha), U(p.delta), U(p.eta2),
+            U(p.hinv), U(p.norm), p.repulsion, U(p.rep_d), U(p.rep_r0sq), p.precision};
+  }
 
   /// A particle as the pair sees it; prho2 = P/rho^2, computed once per particle.
   template <class T> struct FluidParticle {
@@ -480,9 +509,11 @@ namespace phys {
     // pressure (and artificial viscosity) act along grad W
     T coef = -mm * (a.prho2 + b.prho2);
     const T mu = prm.h * vr * inv_r2;
-    if (VISC == VISC_ARTIFICIAL) coef += vr < T(0) ? mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum : T(0);
+    // optional terms: computed, then multiplied by 1 or 0 (a select would let the compiler load their
+    // operands under a mask, which stops SIMD loops from vectorising)
+    if (VISC == VISC_ARTIFICIAL) coef += (vr < T(0) ? T(1) : T(0)) * mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
     T cdel = coef * k.fac;    // the force is cdel (x_a - x_b)
-    if (REPEL) cdel += repel ? sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass) : T(0);
+    if (REPEL) cdel += (repel ? T(1) : T(0)) * sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass);
     out.fx = cdel * delx;
     out.fy = cdel * dely;
     out.fz = cdel * delz;
@@ -497,8 +528,9 @@ namespace phys {
     out.drho_b = a.mass * vdw;
     if (DIFF == DIFF_MOLTENI) {
       const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
-      out.drho_a += diffuse ? d * b.mass / b.rho : T(0);
-      out.drho_b -= diffuse ? d * a.mass / a.rho : T(0);
+      const T on = diffuse ? T(1) : T(0);
+      out.drho_a += on * d * b.mass / b.rho;
+      out.drho_b -= on * d * a.mass / a.rho;
     }
     if (XSPH) {
       out.xw_a = T(2) * b.mass * k.w * inv_rhosum;
@@ -509,33 +541,218 @@ namespace phys {
     return out;
   }
 
+  /// What the pair loop reads of a particle: SPH_NPACK values, stored in two
+  /// blocks of an array for n atoms (sph_packed_index): the first
+  /// SPH_NPACK_A of every atom side by side (x, v, density, P/rho^2: one
+  /// cache line of doubles), then the other SPH_NPACK_B of every atom
+  /// (sound speed, SPH mass, role, pad).  Measured on the fluid bench's
+  /// block: 2.5 s with the two blocks against 3.15 s with rows of 12.
+  enum SPHPacked { PK_X = 0, PK_V = 3, PK_RHO = 6, PK_PRHO2 = 7, PK_CS = 8, PK_MASS = 9, PK_ROLE = 10 };
+  constexpr int SPH_NPACK_A = 8, SPH_NPACK_B = 4, SPH_NPACK = SPH_NPACK_A + SPH_NPACK_B;
+
+  /// Where value k of atom j is in a packed array for n atoms.
+  SPHLSM_INLINE long sph_packed_index(long n, int j, int k)
+  {
+    return k < SPH_NPACK_A ? long(SPH_NPACK_A) * j + k : long(SPH_NPACK_A) * n + long(SPH_NPACK_B) * j + (k - SPH_NPACK_A);
+  }
+
+  /// The SPH_NPACK values p of a particle (x, v, density, P/rho^2, sound
+  /// speed, SPH mass, role).  A particle without SPH (role ROLE_NONE) is
+  /// dropped by the pair loop's selects, but its density must not be 0.
+  template <class T>
+  SPHLSM_INLINE void sph_pack(T *p, const double x[3], const double v[3], double rho, double prho2, double cs,
+                              double mass, int role)
+  {
+    for (int d = 0; d < 3; d++) {
+      p[PK_X + d] = T(x[d]);
+      p[PK_V + d] = T(v[d]);
+    }
+    p[PK_RHO] = T(role == ROLE_NONE ? 1.0 : rho);
+    p[PK_PRHO2] = T(prho2);
+    p[PK_CS] = T(cs);
+    p[PK_MASS] = T(mass);
+    p[PK_ROLE] = T(role);
+    p[SPH_NPACK - 1] = T(0);
+  }
+
+/// Lanes of the compensated pair loop's SIMD sums: two 64-byte vectors of T on CPUs, 1 on a GPU.
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
+#define SPHLSM_LANES(T) 1
+#else
+#define SPHLSM_LANES(T) int(128 / sizeof(T))
+#endif
+
+  /// A particle's sums over its neighbours (double, whatever the loop's type).
+  struct FluidRowSums {
+    double f[3], drho, xsph[3], viscmax;
+    double virial[6];    ///< sum over neighbours of del (x) f: xx yy zz xy xz yz (both ends' halves: halve it)
+  };
+
+  /// What one neighbour adds to a particle's sums (zero if out of reach or without SPH).
+  template <class T> struct FluidRowTerm {
+    T q[13];    ///< f (3), drho, xsph (3), virial (6)
+    T visc_rate;
+  };
+
+  /// The pair loop of pair sphlsm/fluid, both forms: particle i over its jnum
+  /// neighbours j = neigh(jj) of a full list, pk(j, k) its packed values
+  /// (sph_pack, sph_packed_index).  One SIMD loop on CPUs, without branches (a pair out of
+  /// reach or without SPH contributes zero by selects).  T = double or float;
+  /// COMP: Neumaier-compensated sums, kept per lane in SPHLSM_LANES(T) lanes
+  /// (plain sums use the loop's reduction clause).  Returned in double.
+  /// Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
+  template <class Var, int VIRIAL, class Neigh, class Packed, class T = typename Var::real>
+  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
+                                           const Neigh neigh, const Packed pk)
+  {
+    constexpr bool COMP = Var::comp;
+    constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
+    constexpr int NQ = 7 + (VIRIAL ? 6 : 0);    // f, drho, xsph, virial
+    const int ri = int(pk(i, PK_ROLE));
+    const T *const interacts = table.interacts + SPH_NROLES * ri;
+    const T *const diffuses = table.diffuses + SPH_NROLES * ri;
+    const T *const repels = table.repels + SPH_NROLES * ri;
+    const FluidParticle<T> a = {pk(i, PK_RHO), pk(i, PK_PRHO2), pk(i, PK_CS), pk(i, PK_MASS),
+                                pk(i, PK_V), pk(i, PK_V + 1), pk(i, PK_V + 2)};
+    const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
+    const T cut2 = T(4) * prm.h * prm.h;
+
+    // neighbour jj (valid: jj < jnum; others repeat the last one, loaded for every lane, and add nothing)
+    const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
+      const int j = neigh(valid ? jj : jnum - 1);
+      const T delx = xi - pk(j, PK_X), dely = yi - pk(j, PK_X + 1), delz = zi - pk(j, PK_X + 2);
+      const T rsq = delx * delx + dely * dely + delz * delz;
+      const int rj = int(pk(j, PK_ROLE));
+      const bool in = valid & (rsq < cut2) & (interacts[rj] > T(0.5));
+      const FluidParticle<T> b = {pk(j, PK_RHO), pk(j, PK_PRHO2), pk(j, PK_CS), pk(j, PK_MASS),
+                                  pk(j, PK_V), pk(j, PK_V + 1), pk(j, PK_V + 2)};
+      const auto out = sph_fluid_pair<T, KERNEL, VISC, DIFF, XSPH, REPEL>(
+          prm, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > T(0.5), repels[rj] > T(0.5));
+      FluidRowTerm<T> t;
+      t.q[0] = in ? out.fx : T(0);
+      t.q[1] = in ? out.fy : T(0);
+      t.q[2] = in ? out.fz : T(0);
+      t.q[3] = in ? out.drho_a : T(0);
+      const T xw = (XSPH && in) ? out.xw_a : T(0);
+      t.q[4] = xw * (b.vx - a.vx);
+      t.q[5] = xw * (b.vy - a.vy);
+      t.q[6] = xw * (b.vz - a.vz);
+      t.q[7] = delx * t.q[0];
+      t.q[8] = dely * t.q[1];
+      t.q[9] = delz * t.q[2];
+      t.q[10] = delx * t.q[1];
+      t.q[11] = delx * t.q[2];
+      t.q[12] = dely * t.q[2];
+      t.visc_rate = in ? out.visc_rate : T(0);
+      return t;
+    };
+
+    double tot[13] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double vmax = 0.0;
+    if constexpr (!COMP) {
+      T s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0, s10 = 0, s11 = 0, s12 = 0;
+      T vm = 0;
+      SPHLSM_SIMD(reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12) reduction(max : vm))
+      for (int jj = 0; jj < jnum; jj++) {
+        const FluidRowTerm<T> t = term(jj, true);
+        s0 += t.q[0];
+        s1 += t.q[1];
+        s2 += t.q[2];
+        s3 += t.q[3];
+        if (XSPH) {
+          s4 += t.q[4];
+          s5 += t.q[5];
+          s6 += t.q[6];
+        }
+        if (VIRIAL) {
+          s7 += t.q[7];
+          s8 += t.q[8];
+          s9 += t.q[9];
+          s10 += t.q[10];
+          s11 += t.q[11];
+          s12 += t.q[12];
+        }
+        vm = t.visc_rate > vm ? t.visc_rate : vm;
+      }
+      const T sum[13] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12};
+      for (int q = 0; q < 13; q++) tot[q] = double(sum[q]);
+      vmax = double(vm);
+    } else {
+      constexpr int W = SPHLSM_LANES(T);
+      T s[NQ][W], c[NQ][W], vm[W];
+      for (int k = 0; k < W; k++) {
+        for (int q = 0; q < NQ; q++) s[q][k] = c[q][k] = T(0);
+        vm[k] = T(0);
+      }
+      for (int j0 = 0; j0 < jnum; j0 += W) {
+        SPHLSM_SIMD()
+        for (int k = 0; k < W; k++) {
+          const FluidRowTerm<T> t = term(j0 + k, j0 + k < jnum);
+          SPHLSM_UNROLL
+          for (int q = 0; q < NQ; q++) sum_add<T, true>(s[q][k], c[q][k], t.q[q]);
+          vm[k] = t.visc_rate > vm[k] ? t.visc_rate : vm[k];
+        }
+      }
+      for (int k = 0; k < W; k++) {
+        for (int q = 0; q < NQ; q++) tot[q] += double(s[q][k]) + double(c[q][k]);
+        vmax = double(vm[k]) > vmax ? double(vm[k]) : vmax;
+      }
+    }
+    FluidRowSums r;
+    for (int d = 0; d < 3; d++) {
+      r.f[d] = tot[d];
+      r.xsph[d] = tot[4 + d];
+    }
+    r.drho = tot[3];
+    r.viscmax = vmax;
+    for (int q = 0; q < 6; q++) r.virial[q] = tot[7 + q];
+    return r;
+  }
+
   template <int V> struct IntC {
     static constexpr int value = V;
   };
 
-  /// Calls f(IntC<KERNEL>, IntC<VISC>, IntC<DIFF>, IntC<XSPH>, IntC<REPEL>) for
-  /// the variant prm selects: the one switch between run-time settings and compiled variants.
+  /// One compiled variant of the pair loop: its arithmetic and terms.
+  template <class T, bool COMP, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> struct SPHVariant {
+    using real = T;
+    static constexpr bool comp = COMP;
+    static constexpr int kernel = KERNEL, visc = VISC, diff = DIFF, xsph = XSPH, repel = REPEL;
+  };
+
+  /// Calls f(SPHVariant<...>()) for the variant prm selects (precision,
+  /// kernel, viscosity, diffusion, XSPH, repulsion): the one switch between
+  /// run-time settings and compiled variants.
   template <class T, class F> inline void sph_dispatch(const FluidParams<T> &prm, F &&f)
   {
-    auto visc_diff = [&](auto kernel) {
-      auto diff = [&](auto visc) {
-        auto xsph = [&](auto d) {
-          auto repel = [&](auto x) {
-            if (prm.repulsion) f(kernel, visc, d, x, IntC<1>());
-            else f(kernel, visc, d, x, IntC<0>());
+    auto kernel = [&](auto real, auto comp) {
+      auto visc = [&](auto k) {
+        auto diff = [&](auto v) {
+          auto xsph = [&](auto d) {
+            auto repel = [&](auto x) {
+              using R = decltype(real);
+              constexpr bool C = decltype(comp)::value;
+              constexpr int K = decltype(k)::value, V = decltype(v)::value, D = decltype(d)::value;
+              constexpr int X = decltype(x)::value;
+              if (prm.repulsion) f(SPHVariant<R, C, K, V, D, X, 1>());
+              else f(SPHVariant<R, C, K, V, D, X, 0>());
+            };
+            if (prm.xsph) repel(IntC<1>());
+            else repel(IntC<0>());
           };
-          if (prm.xsph) repel(IntC<1>());
-          else repel(IntC<0>());
+          if (prm.diffusion == DIFF_MOLTENI) xsph(IntC<DIFF_MOLTENI>());
+          else xsph(IntC<DIFF_NONE>());
         };
-        if (prm.diffusion == DIFF_MOLTENI) xsph(IntC<DIFF_MOLTENI>());
-        else xsph(IntC<DIFF_NONE>());
+        if (prm.viscosity == VISC_LAMINAR) diff(IntC<VISC_LAMINAR>());
+        else if (prm.viscosity == VISC_ARTIFICIAL) diff(IntC<VISC_ARTIFICIAL>());
+        else diff(IntC<VISC_NONE>());
       };
-      if (prm.viscosity == VISC_LAMINAR) diff(IntC<VISC_LAMINAR>());
-      else if (prm.viscosity == VISC_ARTIFICIAL) diff(IntC<VISC_ARTIFICIAL>());
-      else diff(IntC<VISC_NONE>());
+      if (prm.kernel == KERNEL_CUBIC) visc(IntC<KERNEL_CUBIC>());
+      else visc(IntC<KERNEL_WENDLAND>());
     };
-    if (prm.kernel == KERNEL_CUBIC) visc_diff(IntC<KERNEL_CUBIC>());
-    else visc_diff(IntC<KERNEL_WENDLAND>());
+    if (prm.precision == PREC_FLOAT) kernel(float(0), IntC<0>());
+    else if (prm.precision == PREC_KAHAN) kernel(float(0), IntC<1>());
+    else kernel(double(0), IntC<0>());
   }
 
   /// Prescribed rotation of a boundary particle (a rotor): about the axis

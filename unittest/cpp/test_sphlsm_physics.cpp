@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 using namespace SPHLSM_NS::phys;
 
@@ -257,9 +258,10 @@ int main()
             prm.xsph = xsph;
             prm.repulsion = rep;
             prm.norm = sph_kernel_norm(kernel, 3, prm.h);
-            sph_dispatch(prm, [&](auto k, auto v, auto d, auto x, auto r) {
-              constexpr int K = decltype(k)::value, V = decltype(v)::value, D = decltype(d)::value;
-              constexpr int X = decltype(x)::value, R = decltype(r)::value;
+            sph_dispatch(prm, [&](auto var) {
+              using Var = decltype(var);
+              constexpr int K = Var::kernel, V = Var::visc, D = Var::diff, X = Var::xsph, R = Var::repel;
+              close("dispatch picks double", std::is_same_v<typename Var::real, double> && !Var::comp, 1.0, 0.0);
               close("dispatch picks the variant", K * 10000 + V * 1000 + D * 100 + X * 10 + R,
                     kernel * 10000 + visc * 1000 + diff * 100 + xsph * 10 + rep, 0.0);
               const auto ab = sph_fluid_pair<double, K, V, D, X, R>(prm, a, b, 0.006, 0.004, -0.003, 0.000061);
@@ -304,6 +306,88 @@ int main()
   close("density corrector at rest", sph_density_corrector(1000.0, 0.0, 1000.0, 1e-3), 1000.0, 0.0);
   close("density corrector", sph_density_corrector(1000.0, -50.0, 1000.0, 1e-3),
         1000.0 * (2 - 5e-5) / (2 + 5e-5), 1e-15);
+
+  // the pair loop of both forms (sph_fluid_row) against a plain sum of sph_fluid_pair: 37 neighbours (not a
+  // whole number of SIMD lanes), some out of reach, a boundary and an atom without SPH among them
+  {
+    const int n = 40, jnum = n - 3;
+    const double h = 0.012;
+    FluidParams<double> prm = {KERNEL_WENDLAND, 3, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, h, 1e-6, 0.1, 0.1,
+                               0.01 * h * h, 1.0 / h, sph_kernel_norm(KERNEL_WENDLAND, 3, h), 1, 30.0, 1e-4,
+                               PREC_DOUBLE};
+    double pk[SPH_NPACK * n];
+    float pkf[SPH_NPACK * n];
+    unsigned seed = 12345;
+    auto rnd = [&seed]() { seed = seed * 1103515245u + 12345u; return double((seed >> 8) & 0xffff) / 65536.0; };
+    for (int j = 0; j < n; j++) {
+      const double x[3] = {0.05 * rnd(), 0.05 * rnd(), 0.05 * rnd()}, v[3] = {rnd() - 0.5, rnd() - 0.5, rnd() - 0.5};
+      const double rho = 1000.0 + 10.0 * rnd();
+      const int role = j == 5 ? ROLE_BOUNDARY : j == 7 ? ROLE_NONE : ROLE_FLUID;
+      double row[SPH_NPACK];
+      sph_pack(row, x, v, rho, tait_pressure(rho, 1000.0, 20.0, 7.0) / (rho * rho), tait_sound_speed(rho, 1000.0, 20.0, 7.0),
+               role == ROLE_NONE ? 0.0 : 1e-6 * (1.0 + rnd()), role);
+      for (int k = 0; k < SPH_NPACK; k++) {
+        pk[sph_packed_index(n, j, k)] = row[k];
+        pkf[sph_packed_index(n, j, k)] = float(row[k]);
+      }
+    }
+    int neigh[jnum];
+    for (int jj = 0; jj < jnum; jj++) neigh[jj] = jj + 1;    // atom 0's neighbours: 1 .. 37
+    auto P = [&](int j, int k) { return pk[sph_packed_index(n, j, k)]; };
+    double want[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    int inreach = 0;
+    const FluidParticle<double> a = {P(0, PK_RHO), P(0, PK_PRHO2), P(0, PK_CS), P(0, PK_MASS), P(0, PK_V), P(0, PK_V + 1),
+                                     P(0, PK_V + 2)};
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = neigh[jj];
+      const double d[3] = {P(0, 0) - P(j, 0), P(0, 1) - P(j, 1), P(0, 2) - P(j, 2)};
+      const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const int rj = int(P(j, PK_ROLE));
+      if (rsq >= 4 * h * h || !sph_interacts(ROLE_FLUID, rj)) continue;
+      inreach++;
+      const FluidParticle<double> b = {P(j, PK_RHO), P(j, PK_PRHO2), P(j, PK_CS), P(j, PK_MASS), P(j, PK_V),
+                                       P(j, PK_V + 1), P(j, PK_V + 2)};
+      const auto o = sph_fluid_pair<double, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(
+          prm, a, b, d[0], d[1], d[2], rsq, sph_diffuses(ROLE_FLUID, rj), sph_repels(ROLE_FLUID, rj));
+      want[0] += o.fx;
+      want[1] += o.fy;
+      want[2] += o.fz;
+      want[3] += o.drho_a;
+      want[4] += o.xw_a * (b.vx - a.vx);
+      want[5] += o.xw_a * (b.vy - a.vy);
+      want[6] += o.xw_a * (b.vz - a.vz);
+      want[7] = o.visc_rate > want[7] ? o.visc_rate : want[7];
+    }
+    close("row: some neighbours in reach", inreach > 3 && inreach < jnum - 3 ? 1.0 : 0.0, 1.0, 0.0);
+    auto nb = [&neigh](int jj) { return neigh[jj]; };
+    const SPHPairTable<double> td = sph_pair_table<double>();
+    const SPHPairTable<float> tf = sph_pair_table<float>();
+    const FluidParams<float> prmf = fluid_params_as<float>(prm);
+    auto Pf = [&](int j, int k) { return pkf[sph_packed_index(n, j, k)]; };
+    const FluidRowSums rd = sph_fluid_row<SPHVariant<double, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 1>(
+        prm, td, 0, jnum, nb, P);
+    const FluidRowSums rf = sph_fluid_row<SPHVariant<float, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 0>(
+        prmf, tf, 0, jnum, nb, Pf);
+    const FluidRowSums rk = sph_fluid_row<SPHVariant<float, true, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 0>(
+        prmf, tf, 0, jnum, nb, Pf);
+    const double fscale = std::sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]);
+    const char *names[3] = {"row double", "row float", "row kahan"};
+    const FluidRowSums *rows[3] = {&rd, &rf, &rk};
+    for (int m = 0; m < 3; m++) {
+      const double tol = m == 0 ? 1e-12 : 1e-4;
+      char what[64];
+      for (int d = 0; d < 3; d++) {
+        std::snprintf(what, sizeof(what), "%s f[%d]", names[m], d);
+        close(what, rows[m]->f[d] / fscale, want[d] / fscale, tol / (std::fabs(want[d] / fscale) + 1e-300));
+        std::snprintf(what, sizeof(what), "%s xsph[%d]", names[m], d);
+        close(what, rows[m]->xsph[d], want[4 + d], tol);
+      }
+      std::snprintf(what, sizeof(what), "%s drho", names[m]);
+      close(what, rows[m]->drho, want[3], tol);
+      std::snprintf(what, sizeof(what), "%s viscmax", names[m]);
+      close(what, rows[m]->viscmax, want[7], tol);
+    }
+  }
 
   // float instantiation compiles and agrees to float precision
   close("float k_global", lsm_k_global(1.0f, Vec3<float>{5.0f, 1.0f, 1.0f}).y, 0.6, 1e-6);
