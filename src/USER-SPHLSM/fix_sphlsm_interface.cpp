@@ -67,7 +67,6 @@ FixSPHLSMInterface::FixSPHLSMInterface(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 1;
   comm_forward = 1;
-  comm_reverse = 1;
   for (double &c : counts) c = 0.0;
 }
 
@@ -153,8 +152,9 @@ int FixSPHLSMInterface::triggers(int role) const
 }
 
 /* ----------------------------------------------------------------------
-   the pair's half list: mark solid atoms with an SPH particle within 2h,
-   sum the marks of ghosts on their owners, retype owned atoms, send types
+   the pair's full list: every owned solid atom looks for an SPH particle
+   within 2h among its own neighbours; owned atoms are retyped, ghosts get
+   the new types by a forward communication
 ------------------------------------------------------------------------- */
 
 void FixSPHLSMInterface::reassign()
@@ -163,27 +163,24 @@ void FixSPHLSMInterface::reassign()
   int *type = atom->type;
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  near.assign(nall, 0);
+  near.assign(nlocal, 0);
 
   NeighList *list = pair->list;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int ti = type[i];
+    if (i >= nlocal || !(to_sphlsm[ti] || to_lsm[ti])) continue;
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int tj = type[j];
-      const bool si = (to_sphlsm[ti] || to_lsm[ti]) && triggers(pair->role(tj));
-      const bool sj = (to_sphlsm[tj] || to_lsm[tj]) && triggers(pair->role(ti));
-      if (!si && !sj) continue;
+      if (!triggers(pair->role(type[j]))) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      if (dx * dx + dy * dy + dz * dz >= cutsq) continue;
-      if (si) near[i] = 1;
-      if (sj) near[j] = 1;
+      if (dx * dx + dy * dy + dz * dz < cutsq) {
+        near[i] = 1;
+        break;
+      }
     }
   }
-  if (force->newton_pair) comm->reverse_comm(this);
 
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
@@ -238,18 +235,3 @@ void FixSPHLSMInterface::unpack_forward_comm(int n, int first, double *buf)
   for (int i = 0; i < n; i++) type[first + i] = static_cast<int>(buf[i]);
 }
 
-/* ---------------------------------------------------------------------- */
-
-int FixSPHLSMInterface::pack_reverse_comm(int n, int first, double *buf)
-{
-  for (int i = 0; i < n; i++) buf[i] = near[first + i];
-  return n;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixSPHLSMInterface::unpack_reverse_comm(int n, int *list, double *buf)
-{
-  for (int i = 0; i < n; i++)
-    if (buf[i] > 0.0) near[list[i]] = 1;
-}

@@ -28,8 +28,6 @@ class FixSPHLSMInterface : public Fix {
   double compute_vector(int) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
-  int pack_reverse_comm(int, int, double *) override;
-  void unpack_reverse_comm(int, int *, double *) override;
 
   enum { NFLUID, NBOUNDARY, NLSM, NSPHLSM, NCOUNT };
 
