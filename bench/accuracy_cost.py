@@ -14,7 +14,8 @@ observed order of convergence with resolution (the slope of log error
 against log spacing over the resolution sweep); one PNG per case plots error
 against wall time, each point labelled.  The precision case measures the
 bond style's accumulation modes (double, float, compensated float) on a
-stiff lattice against double.  Cases without a stored reference
+stiff lattice against double; the Poiseuille and 2-D dam-break cases sweep
+the fluid pair's (pair_style sphlsm/fluid precision float|kahan).  Cases without a stored reference
 (the 3-D dam break's probes, the gate's displacements, the whale-turbine
 scene) report cost only.
 
@@ -82,19 +83,24 @@ CASES = {
                     [P(f"dp={d}", ["--dp", str(d)], d) for d in (0.0625, 0.05, 0.025)]),
     "poiseuille": ("examples/poiseuille/poiseuille.py", "largest L2 error of the velocity profile over time",
                    max_error("velocity_l2"),
-                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20)],
-                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20, 40, 80)]),
+                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20)]
+                   + [P(f"n=20 {p}", ["--n", "20", "--precision", p], 5e-5, option=True) for p in ("float", "kahan")],
+                   [P(f"n={n}", ["--n", str(n)], 1e-3 / n) for n in (10, 20, 40, 80)]
+                   + [P(f"n={n} {p}", ["--n", str(n), "--precision", p], 1e-3 / n, option=True)
+                      for n in (40, 80) for p in ("float", "kahan")]),
     "dambreak2d": ("examples/dambreak2d/dambreak2d.py", "mean |Z / Martin & Moyce - 1| over the 13 points",
                    mean_error("front_"),
                    [P("n=10", ["--n", "10"], 0.01), P("n=20", ["--n", "20"], 0.005),
                     P("n=10 laminar", ["--n", "10", "--viscosity", "laminar 1e-6"], 0.01, option=True),
                     P("n=10 no XSPH", ["--n", "10", "--xsph", "0"], 0.01, option=True),
                     P("n=10 no delta", ["--n", "10", "--delta", "0"], 0.01, option=True),
-                    P("n=10 cubic", ["--n", "10", "--kernel", "cubic"], 0.01, option=True)],
+                    P("n=10 cubic", ["--n", "10", "--kernel", "cubic"], 0.01, option=True),
+                    P("n=10 float", ["--n", "10", "--precision", "float"], 0.01, option=True)],
                    [P(f"n={n}", ["--n", str(n)], 0.1 / n) for n in (10, 20, 40, 80)]
                    + [P(f"n=20 {lab}", ["--n", "20", *arg], 0.005, option=True)
                       for lab, arg in (("laminar", ["--viscosity", "laminar 1e-6"]), ("no XSPH", ["--xsph", "0"]),
-                                       ("no delta", ["--delta", "0"]), ("cubic", ["--kernel", "cubic"]))]),
+                                       ("no delta", ["--delta", "0"]), ("cubic", ["--kernel", "cubic"]),
+                                       ("float", ["--precision", "float"]), ("kahan", ["--precision", "kahan"]))]),
     "dambreak3d": ("examples/dambreak3d/dambreak3d.py", "no stored reference: cost only", no_reference,
                    [P("dp=0.08 0.2 s", ["--dp", "0.08", "--tend", "0.2"], 0.08)],
                    [P(f"dp={d}", ["--dp", str(d), "--tend", "2.0"], d) for d in (0.08, 0.04)]),

@@ -48,11 +48,12 @@ def front(lmp, dp):
     return (x[low, 0].max() + 0.5 * dp) / A
 
 
-def run(n, mode="plain", long_t=None, mach=0.1, viscosity="artificial 0.01", delta=0.1, xsph=0.5, kernel="wendland"):
+def run(n, mode="plain", long_t=None, mach=0.1, viscosity="artificial 0.01", delta=0.1, xsph=0.5, kernel="wendland",
+        precision="double"):
     dp = A / n
     c0 = math.sqrt(2 * G * A) / mach
     cmds, info = fluid.tank(5 * A, 2 * A, 2.5 * A, dp, dim=2, c0=c0, g=G, viscosity=viscosity,
-                            pair_args=f"delta {delta} kernel {kernel}", water_width=A, open_top=bool(long_t))
+                            pair_args=f"delta {delta} kernel {kernel} precision {precision}", water_width=A, open_top=bool(long_t))
     cmds += ["fix gravity water gravity 9.81 vector 0 -1 0", f"fix sph all sphlsm/integrate xsph {xsph}",
              "fix 2d all enforce2d", "thermo 1000", "compute ke all ke", "variable epot atom mass*9.81*y",
              "compute pe water reduce sum v_epot", "variable emech equal c_ke+c_pe", "run 0"]
@@ -101,12 +102,14 @@ def main(argv=None):
     ap.add_argument("--delta", type=float, default=0.1, help="delta-SPH coefficient (0: off)")
     ap.add_argument("--xsph", type=float, default=0.5, help="XSPH epsilon (0: off)")
     ap.add_argument("--kernel", default="wendland", choices=["wendland", "cubic"])
+    ap.add_argument("--precision", default="double", choices=["double", "float", "kahan"],
+                    help="pair_style sphlsm/fluid precision: the pair loop's arithmetic")
     ap.add_argument("--mach", type=float, default=0.1,
                     help="Mach number of sqrt(2 g a): c0 = sqrt(2 g a)/mach (impacts raise the density by about U/c0)")
     a = ap.parse_args(argv)
     runs, metrics = [], []
     for n in a.n:
-        r = run(n, a.mode, a.long, a.mach, a.viscosity, a.delta, a.xsph, a.kernel)
+        r = run(n, a.mode, a.long, a.mach, a.viscosity, a.delta, a.xsph, a.kernel, a.precision)
         runs.append(r)
         for row in r["rows"]:
             metrics.append(metric(f"front_n{n}_T{row['T']:.2f}", row["Z"], row["Z_ref"], row["error"], 0.10))

@@ -46,7 +46,7 @@ def series(y, t, terms=200):
     return u
 
 
-def commands(n):
+def commands(n, precision="double"):
     dp = L / n
     h = fluid.smoothing_length(dp, 2)
     layers = int(-(-2 * h // dp))
@@ -64,16 +64,16 @@ def commands(n):
         "create_atoms 2 region plates",
         f"mass * {RHO0 * dp * dp}", "fix rho all property/atom d_rho ghost yes", f"set group all d_rho {RHO0}",
         "reset_atoms id sort yes",
-        f"pair_style sphlsm/fluid {h!r} viscosity laminar {NU}",
+        f"pair_style sphlsm/fluid {h!r} viscosity laminar {NU} precision {precision}",
         f"pair_coeff 1 1 {RHO0} {c0}", f"pair_coeff 2 2 {RHO0} {c0} boundary",
         "comm_modify vel yes", f"neighbor {0.1 * h} bin", "group water type 1",
         f"fix body water gravity {F} vector 1 0 0", "fix sph all sphlsm/integrate xsph 0",
         "fix 2d all enforce2d", "thermo 500", "run 0"], h
 
 
-def run(n, tend=1.0, mode="plain", times=(0.05, 0.2)):
+def run(n, tend=1.0, mode="plain", times=(0.05, 0.2), precision="double"):
     lmp = instance(mode)
-    cmds, h = commands(n)
+    cmds, h = commands(n, precision)
     lmp.commands_list(cmds)
     checkpoints = sorted(set(list(times) + [tend]))
     errors, steps, t0 = {}, 0, time.perf_counter()
@@ -101,11 +101,13 @@ def main(argv=None):
     ap.add_argument("--n", type=int, nargs="+", default=[20, 40])
     ap.add_argument("--tend", type=float, default=1.0)
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
+    ap.add_argument("--precision", default="double", choices=["double", "float", "kahan"],
+                    help="pair_style sphlsm/fluid precision: the pair loop's arithmetic")
     ap.add_argument("--out")
     a = ap.parse_args(argv)
     runs, metrics = [], []
     for n in a.n:
-        r = run(n, a.tend, a.mode)
+        r = run(n, a.tend, a.mode, precision=a.precision)
         runs.append(r)
         for t, e in r["errors"].items():
             tol = 0.03 if n >= 80 else 0.10
