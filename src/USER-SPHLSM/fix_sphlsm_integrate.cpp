@@ -41,8 +41,8 @@ static constexpr double BIG = 1.0e300;
 
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
-    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1), rotbit(0),
-    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, rot_t0(-1.0), ix0(-1)
+    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1), movebit(0),
+    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, move_t0(-1.0), ix0(-1)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -88,10 +88,10 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       const std::string kw = arg[iarg];
       const int nval = kw == "rotate" ? 7 : kw == "linear" ? 3 : 4;
       if (iarg + 2 + nval > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate " + kw, error);
-      if (!rot_group.empty() && rot_group != arg[iarg + 1])
+      if (!move_group.empty() && move_group != arg[iarg + 1])
         error->all(FLERR, iarg + 1, "Fix sphlsm/integrate {}: group {} is not the group {} of the other motion keywords "
-                   "(one group moves; rotate, linear and wiggle combine)", kw, arg[iarg + 1], rot_group);
-      rot_group = arg[iarg + 1];
+                   "(one group moves; rotate, linear and wiggle combine)", kw, arg[iarg + 1], move_group);
+      move_group = arg[iarg + 1];
       double val[7];
       for (int k = 0; k < nval; k++) val[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
       if (kw == "rotate") {
@@ -171,19 +171,19 @@ void FixSPHLSMIntegrate::init()
       if (force->special_lj[k] == 0.0)
         error->all(FLERR, "Fix sphlsm/integrate: special_bonds lj weight 0 for 1-{} neighbours drops bonded pairs from "
                    "the SPH pair list; set 'special_bonds lj/coul 1 1 1' after create_bonds", k + 1);
-  rotbit = 0;
-  if (!rot_group.empty()) {
-    const int igroup = group->find(rot_group);
-    if (igroup < 0) error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} does not exist", rot_group);
-    rotbit = group->bitmask[igroup];
+  movebit = 0;
+  if (!move_group.empty()) {
+    const int igroup = group->find(move_group);
+    if (igroup < 0) error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} does not exist", move_group);
+    movebit = group->bitmask[igroup];
     // its atoms must be boundary particles: the integrator moves no others by a prescribed motion
     int bad = 0, anybad = 0;
     for (int i = 0; i < atom->nlocal; i++)
-      if ((atom->mask[i] & rotbit) && (!(atom->mask[i] & groupbit) || !pair->is_boundary(atom->type[i]))) bad = 1;
+      if ((atom->mask[i] & movebit) && (!(atom->mask[i] & groupbit) || !pair->is_boundary(atom->type[i]))) bad = 1;
     MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
     if (anybad)
       error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} must hold boundary particles (pair_coeff ... boundary) "
-                 "of the fix's group only", rot_group);
+                 "of the fix's group only", move_group);
   }
   solidbit = 0;
   for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid")) solidbit |= ifix->groupbit;
@@ -201,7 +201,7 @@ void FixSPHLSMIntegrate::init()
 
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
-  if (rotbit) setup_motion();
+  if (movebit) setup_motion();
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
@@ -283,7 +283,7 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
       rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
     if (has_rho) rho[i] = phys::sph_density_floor(rho[i], pair->density_floor(t));
     if (pair->is_boundary(t)) {    // fixed, or moved (rotate, linear, wiggle)
-      if (amask[i] & rotbit) phys::prescribed_motion(motion, tnow - rot_t0, x0[i], x[i], v[i]);
+      if (amask[i] & movebit) phys::prescribed_motion(motion, tnow - move_t0, x0[i], x[i], v[i]);
       continue;
     }
     if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()
@@ -567,7 +567,7 @@ double FixSPHLSMIntegrate::compute_vector(int n)
 
 void FixSPHLSMIntegrate::write_restart(FILE *fp)
 {
-  const double list[3] = {double(phase), dt_full, rot_t0};
+  const double list[3] = {double(phase), dt_full, move_t0};
   if (comm->me == 0) {
     const int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
@@ -582,7 +582,7 @@ void FixSPHLSMIntegrate::restart(char *buf)
   const auto *list = (double *) buf;
   phase = static_cast<int>(list[0]);
   dt_full = list[1];
-  rot_t0 = list[2];
+  move_t0 = list[2];
 }
 
 /* ----------------------------------------------------------------------
@@ -604,11 +604,11 @@ void FixSPHLSMIntegrate::setup_motion()
 {
   double **x = atom->x, **v = atom->v, **x0 = atom->darray[ix0];
   const int *amask = atom->mask;
-  const bool origin = rot_t0 < 0.0;
-  if (origin) rot_t0 = now();
-  const double t = now() - rot_t0;
+  const bool origin = move_t0 < 0.0;
+  if (origin) move_t0 = now();
+  const double t = now() - move_t0;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(amask[i] & rotbit)) continue;
+    if (!(amask[i] & movebit)) continue;
     if (origin)
       for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
     phys::prescribed_motion(motion, t, x0[i], x[i], v[i]);

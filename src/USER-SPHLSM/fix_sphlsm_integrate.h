@@ -53,10 +53,10 @@ class FixSPHLSMIntegrate : public Fix {
   int solidbit;              // atoms of the sphlsm/solid fixes' groups
   int nsub;                  // sub-steps per symplectic step
   // prescribed motion of a group of boundary particles (rotate, linear, wiggle keywords)
-  int rotbit;                // its group's bit, 0: none
-  std::string rot_group;     // the group of the prescribed motion (rotate, linear, wiggle)
+  int movebit;               // its group's bit, 0: none
+  std::string move_group;    // the group of the prescribed motion (rotate, linear, wiggle)
   SPHLSM_NS::phys::Motion<double> motion;
-  double rot_t0;             // simulation time of its origin (< 0: not yet set)
+  double move_t0;            // simulation time of its origin (< 0: not yet set)
   int ix0;                   // per-atom positions at the origin
   double now() const;        // simulation time at the end of the current LAMMPS step
   void setup_motion();

@@ -55,9 +55,9 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::setup(int vflag)
 {
-  if (rotbit) atomKK->sync(Host, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
+  if (movebit) atomKK->sync(Host, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
   FixSPHLSMIntegrate::setup(vflag);
-  if (rotbit) atomKK->modified(Host, X_MASK | V_MASK | DARRAY_MASK);
+  if (movebit) atomKK->modified(Host, X_MASK | V_MASK | DARRAY_MASK);
 }
 
 /* ----------------------------------------------------------------------
@@ -78,8 +78,8 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
   auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
   const phys::Motion<double> mot = motion;
-  const double tmot = now() - rot_t0;
-  const int rbit = rotbit;
+  const double tmot = now() - move_t0;
+  const int rbit = movebit;
   auto drho = kpair->d_drho;
   auto xsph = kpair->d_xsph;
   auto props = kpair->d_props;

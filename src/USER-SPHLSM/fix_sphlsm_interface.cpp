@@ -169,7 +169,7 @@ void FixSPHLSMInterface::reassign()
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int ti = type[i];
-    if (i >= nlocal || !(to_sphlsm[ti] || to_lsm[ti])) continue;
+    if (!(to_sphlsm[ti] || to_lsm[ti])) continue;
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;

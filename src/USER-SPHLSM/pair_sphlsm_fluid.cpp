@@ -34,7 +34,7 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), nmax(0), prho2(nullptr), prole(nullptr), packed(nullptr), packed_f(nullptr)
+    irho(-1), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0, phys::PREC_DOUBLE};
@@ -66,8 +66,6 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(xsph);
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
-  memory->destroy(prho2);
-  memory->destroy(prole);
   memory->destroy(packed);
   memory->destroy(packed_f);
 }
@@ -81,16 +79,12 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->destroy(xsph);
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
-  memory->destroy(prho2);
   memory->create(drho, nmax, "pair:drho");
   memory->create(xsph, nmax, 3, "pair:xsph");
   memory->create(viscmax, nmax, "pair:viscmax");
   memory->create(soundspeed, nmax, "pair:soundspeed");
-  memory->create(prho2, nmax, "pair:prho2");
-  memory->destroy(prole);
   memory->destroy(packed);
   memory->destroy(packed_f);
-  memory->create(prole, nmax, "pair:prole");
   if (params.precision == phys::PREC_DOUBLE) memory->create(packed, phys::SPH_NPACK * nmax, "pair:packed");
   else memory->create(packed_f, phys::SPH_NPACK * nmax, "pair:packed_f");
 }
@@ -137,7 +131,7 @@ template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (prole[i] == phys::ROLE_NONE) continue;
+    if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
     const int *const jlist = firstneigh[i];
     const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
     const phys::FluidRowSums r =
@@ -172,16 +166,9 @@ void PairSPHLSMFluid::eos_all(int nall)
   const bool single = params.precision != phys::PREC_DOUBLE;
   for (int i = 0; i < nall; i++) {
     const int t = type[i];
-    double m = 0.0;
-    if (roles[t] != phys::ROLE_NONE) {
-      prho2[i] = phys::tait_pressure(rho[i], rho0[t], c0[t], gamma[t]) / (rho[i] * rho[i]);
-      soundspeed[i] = phys::tait_sound_speed(rho[i], rho0[t], c0[t], gamma[t]);
-      m = phys::sph_mass(rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
-    } else
-      prho2[i] = soundspeed[i] = 0.0;
-    prole[i] = roles[t];
     double row[phys::SPH_NPACK];
-    phys::sph_pack(row, x[i], v[i], rho[i], prho2[i], soundspeed[i], m, roles[t]);
+    soundspeed[i] = phys::sph_pack(row, x[i], v[i], rho[i], roles[t], rho0[t], c0[t], gamma[t],
+                                   rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
     for (int k = 0; k < phys::SPH_NPACK; k++) {
       const long at = phys::sph_packed_index(nmax, i, k);
       if (single) packed_f[at] = float(row[k]);
@@ -550,6 +537,6 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 
 double PairSPHLSMFluid::memory_usage()
 {
-  return Pair::memory_usage() + 7.0 * nmax * sizeof(double) + nmax * sizeof(int) +
+  return Pair::memory_usage() + 6.0 * nmax * sizeof(double) +
          phys::SPH_NPACK * nmax * (params.precision == phys::PREC_DOUBLE ? sizeof(double) : sizeof(float));
 }

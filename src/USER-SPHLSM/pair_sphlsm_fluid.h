@@ -70,8 +70,6 @@ class PairSPHLSMFluid : public Pair {
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int irho;                      // index of d_rho
   int nmax;
-  double *prho2;                 // P / rho^2 per atom
-  int *prole;                    // per atom: the role of its type
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
   double *packed;
   float *packed_f;

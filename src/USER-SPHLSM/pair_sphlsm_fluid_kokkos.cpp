@@ -28,8 +28,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 PairSPHLSMFluidKokkos<DeviceType>::PairSPHLSMFluidKokkos(LAMMPS *lmp) :
-    PairSPHLSMFluid(lmp), nlocal(0), rmass_flag(0), first(0), irho_kk(-1), vflag_global_on(0), vflag_atom_on(0),
-    cutsq_kk(0.0)
+    PairSPHLSMFluid(lmp), nlocal(0), rmass_flag(0), first(0), irho_kk(-1), vflag_global_on(0), vflag_atom_on(0)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -47,7 +46,6 @@ template <class DeviceType> PairSPHLSMFluidKokkos<DeviceType>::~PairSPHLSMFluidK
   memoryKK->destroy_kokkos(k_xsph, xsph);
   memoryKK->destroy_kokkos(k_viscmax, viscmax);
   memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
-  memoryKK->destroy_kokkos(k_prho2, prho2);
   memoryKK->destroy_kokkos(k_vatom, vatom);
 }
 
@@ -62,17 +60,14 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
   memoryKK->destroy_kokkos(k_xsph, xsph);
   memoryKK->destroy_kokkos(k_viscmax, viscmax);
   memoryKK->destroy_kokkos(k_soundspeed, soundspeed);
-  memoryKK->destroy_kokkos(k_prho2, prho2);
   memoryKK->create_kokkos(k_drho, drho, nmax, "sphlsm/fluid:drho");
   memoryKK->create_kokkos(k_xsph, xsph, nmax, "sphlsm/fluid:xsph");
   memoryKK->create_kokkos(k_viscmax, viscmax, nmax, "sphlsm/fluid:viscmax");
   memoryKK->create_kokkos(k_soundspeed, soundspeed, nmax, "sphlsm/fluid:soundspeed");
-  memoryKK->create_kokkos(k_prho2, prho2, nmax, "sphlsm/fluid:prho2");
   d_drho = k_drho.template view<DeviceType>();
   d_xsph = k_xsph.template view<DeviceType>();
   d_viscmax = k_viscmax.template view<DeviceType>();
   d_soundspeed = k_soundspeed.template view<DeviceType>();
-  d_prho2 = k_prho2.template view<DeviceType>();
   // the packed rows in the pair loop's arithmetic only
   const bool single = params.precision != phys::PREC_DOUBLE;
   npacked = nmax;
@@ -133,7 +128,6 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   nlocal = atom->nlocal;
   rmass_flag = atom->rmass_flag;
   irho_kk = irho;
-  cutsq_kk = 4.0 * params.h * params.h;
   pair_table = phys::sph_pair_table<double>();
   pair_table_f = phys::sph_pair_table<float>();
   params_f = phys::fluid_params_as<float>(params);
@@ -169,7 +163,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     k_vatom.template modify<DeviceType>();
     k_vatom.sync_host();
   }
-  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_prho2}) dv->template modify<DeviceType>();
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed}) dv->template modify<DeviceType>();
   k_xsph.template modify<DeviceType>();
   atomKK->modified(execution_space, F_MASK);
 }
@@ -178,7 +172,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
 
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_host()
 {
-  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed, &k_prho2}) dv->sync_host();
+  for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed}) dv->sync_host();
   k_xsph.sync_host();
 }
 
@@ -189,15 +183,10 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 {
   const int t = type(i);
   const TypeProps &p = d_props(t);
-  const double rho = dvector(irho_kk, i);
-  const bool sph = p.role != phys::ROLE_NONE;
-  d_prho2(i) = sph ? phys::tait_pressure(rho, p.rho0, p.c0, p.gamma) / (rho * rho) : 0.0;
-  d_soundspeed(i) = sph ? phys::tait_sound_speed(rho, p.rho0, p.c0, p.gamma) : 0.0;
-  const double m = sph ? phys::sph_mass(rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass)
-                       : 0.0;
   const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, vi[3] = {v(i, 0), v(i, 1), v(i, 2)};
   double row[phys::SPH_NPACK];
-  phys::sph_pack(row, xi, vi, rho, d_prho2(i), d_soundspeed(i), m, p.role);
+  d_soundspeed(i) = phys::sph_pack(row, xi, vi, double(dvector(irho_kk, i)), p.role, p.rho0, p.c0, p.gamma,
+                                   rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass);
   for (int k = 0; k < phys::SPH_NPACK; k++) {
     const long at = phys::sph_packed_index(npacked, i, k);
     if (d_packed_f.extent(0) > 0) d_packed_f(at) = float(row[k]);
@@ -221,17 +210,13 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const int *const nb = &d_neighbors(i, 0);    // i's row, whatever the layout (stride 1 on CPUs)
   const long nstride = d_neighbors.stride(1);
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
-  if constexpr (std::is_same_v<T, float>) {
-    const float *const pk = d_packed_f.data();    // raw pointers, as the plain form: the loop vectorises better
-    const long np = npacked;
-    const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
-    if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
+  const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
+  const long np = npacked;
+  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE) {
+    if constexpr (std::is_same_v<T, float>)
       r = phys::sph_fluid_row<Var, EVFLAG>(params_f, pair_table_f, i, d_numneigh(i), neighbour, packed_value);
-  } else {
-    const double *const pk = d_packed.data();
-    const long np = npacked;
-    const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
-    if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
+    else
       r = phys::sph_fluid_row<Var, EVFLAG>(params, pair_table, i, d_numneigh(i), neighbour, packed_value);
   }
   for (int d = 0; d < 3; d++) {

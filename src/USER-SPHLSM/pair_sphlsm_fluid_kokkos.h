@@ -65,9 +65,9 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   // device views fix sphlsm/integrate/kk reads
   typedef Kokkos::DualView<double *, Kokkos::LayoutRight, DeviceType> tdual_scalar;
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
-  tdual_scalar k_drho, k_viscmax, k_soundspeed, k_prho2;
+  tdual_scalar k_drho, k_viscmax, k_soundspeed;
   tdual_vec3 k_xsph;
-  typename tdual_scalar::t_dev d_drho, d_viscmax, d_soundspeed, d_prho2;
+  typename tdual_scalar::t_dev d_drho, d_viscmax, d_soundspeed;
   typename tdual_vec3::t_dev d_xsph;
   Kokkos::View<TypeProps *, DeviceType> d_props;
 
@@ -89,13 +89,17 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   Kokkos::View<double *, DeviceType> d_packed;    // phys::sph_packed_index(npacked, j, k)
   Kokkos::View<float *, DeviceType> d_packed_f;
   long npacked = 0;
+  template <class T> KOKKOS_INLINE_FUNCTION const T *packed_as() const
+  {
+    if constexpr (std::is_same_v<T, float>) return d_packed_f.data();
+    else return d_packed.data();
+  }
   SPHLSM_NS::phys::SPHPairTable<double> pair_table;
   SPHLSM_NS::phys::SPHPairTable<float> pair_table_f;
   SPHLSM_NS::phys::FluidParams<float> params_f;
 
   int nlocal, rmass_flag, first, irho_kk;
   int vflag_global_on, vflag_atom_on;
-  double cutsq_kk;
   typedef Kokkos::DualView<double *[6], Kokkos::LayoutRight, DeviceType> tdual_virial;
   tdual_virial k_vatom;
   typename tdual_virial::t_dev d_vatom;

@@ -56,10 +56,6 @@ namespace phys {
     T x, y, z;
   };
 
-  /// A running sum in T, optionally compensated (Neumaier's variant of Kahan
-  /// summation): the seed accumulates its single-precision forces this way
-  /// (section III, its ref. [19]).  Exact in double when T is double and
-  /// COMPENSATED is false.
   /// One step of a running sum s (with its compensation c): s += v, and the
   /// part of v (or s) lost in the new s added to c if COMPENSATED (no branch:
   /// SIMD loops keep one (s, c) per lane).
@@ -73,6 +69,10 @@ namespace phys {
       s += v;
   }
 
+  /// A running sum in T, optionally compensated (Neumaier's variant of Kahan
+  /// summation): the seed accumulates its single-precision forces this way
+  /// (section III, its ref. [19]).  Exact in double when T is double and
+  /// COMPENSATED is false.
   template <class T, bool COMPENSATED> struct Sum {
     T s, c;
     SPHLSM_INLINE Sum() : s(T(0)), c(T(0)) {}
@@ -545,8 +545,8 @@ namespace phys {
   /// blocks of an array for n atoms (sph_packed_index): the first
   /// SPH_NPACK_A of every atom side by side (x, v, density, P/rho^2: one
   /// cache line of doubles), then the other SPH_NPACK_B of every atom
-  /// (sound speed, SPH mass, role, pad).  Measured on the fluid bench's
-  /// block: 2.5 s with the two blocks against 3.15 s with rows of 12.
+  /// (sound speed, SPH mass, role, pad).  Measured back to back on the fluid
+  /// bench's block: 2.5 s with the two blocks against 3.15 s with rows of 12.
   enum SPHPacked { PK_X = 0, PK_V = 3, PK_RHO = 6, PK_PRHO2 = 7, PK_CS = 8, PK_MASS = 9, PK_ROLE = 10 };
   constexpr int SPH_NPACK_A = 8, SPH_NPACK_B = 4, SPH_NPACK = SPH_NPACK_A + SPH_NPACK_B;
 
@@ -557,22 +557,27 @@ namespace phys {
   }
 
   /// The SPH_NPACK values p of a particle (x, v, density, P/rho^2, sound
-  /// speed, SPH mass, role).  A particle without SPH (role ROLE_NONE) is
-  /// dropped by the pair loop's selects, but its density must not be 0.
+  /// speed, SPH mass, role) from its state and its type's coefficients
+  /// (rho0, c0, gamma; mass m, scaled as sph_mass does); returns the sound
+  /// speed.  A particle without SPH (role ROLE_NONE) gets zeros, and the
+  /// density 1: the pair loop drops it by selects, but must not divide by 0.
   template <class T>
-  SPHLSM_INLINE void sph_pack(T *p, const double x[3], const double v[3], double rho, double prho2, double cs,
-                              double mass, int role)
+  SPHLSM_INLINE double sph_pack(T *p, const double x[3], const double v[3], double rho, int role, double rho0,
+                                double c0, double gamma, double m, double mass_scale, double fixed_mass)
   {
+    const bool sph = role != ROLE_NONE;
+    const double cs = sph ? tait_sound_speed(rho, rho0, c0, gamma) : 0.0;
     for (int d = 0; d < 3; d++) {
       p[PK_X + d] = T(x[d]);
       p[PK_V + d] = T(v[d]);
     }
-    p[PK_RHO] = T(role == ROLE_NONE ? 1.0 : rho);
-    p[PK_PRHO2] = T(prho2);
+    p[PK_RHO] = T(sph ? rho : 1.0);
+    p[PK_PRHO2] = T(sph ? tait_pressure(rho, rho0, c0, gamma) / (rho * rho) : 0.0);
     p[PK_CS] = T(cs);
-    p[PK_MASS] = T(mass);
+    p[PK_MASS] = T(sph ? sph_mass(m, mass_scale, fixed_mass) : 0.0);
     p[PK_ROLE] = T(role);
     p[SPH_NPACK - 1] = T(0);
+    return cs;
   }
 
 /// Lanes of the compensated pair loop's SIMD sums: two 64-byte vectors of T on CPUs, 1 on a GPU.

@@ -324,8 +324,7 @@ int main()
       const double rho = 1000.0 + 10.0 * rnd();
       const int role = j == 5 ? ROLE_BOUNDARY : j == 7 ? ROLE_NONE : ROLE_FLUID;
       double row[SPH_NPACK];
-      sph_pack(row, x, v, rho, tait_pressure(rho, 1000.0, 20.0, 7.0) / (rho * rho), tait_sound_speed(rho, 1000.0, 20.0, 7.0),
-               role == ROLE_NONE ? 0.0 : 1e-6 * (1.0 + rnd()), role);
+      sph_pack(row, x, v, rho, role, 1000.0, 20.0, 7.0, role == ROLE_NONE ? 0.0 : 1e-6 * (1.0 + rnd()), 1.0, 0.0);
       for (int k = 0; k < SPH_NPACK; k++) {
         pk[sph_packed_index(n, j, k)] = row[k];
         pkf[sph_packed_index(n, j, k)] = float(row[k]);
