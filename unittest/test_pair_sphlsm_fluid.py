@@ -150,6 +150,10 @@ def test_single_precision_close_to_double(mode, box_plain, precision, record_pro
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 ambient 1e6"),
      "ambient pressure 1e+06 must be below the Tait constant B = c0^2 rho0 / gamma = 57142.9: raise c0"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 boundary ambient 1e4"), "ambient is for fluid types"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 interface adami"),
+     "interface must be continuity or extrapolate gx gy gz, got adami"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 interface extrapolate 0 -9.81"),
+     "Expected floating point parameter instead of 'viscosity'"),
 ])
 def test_bad_input(change, message):
     cmds, _ = two_particles("laminar 1e-3")
@@ -190,25 +194,39 @@ def test_boundary_with_solid_mass(mode, volume):
     assert res.variables["rho2"] != rb and abs(res.variables["rho2"] / rb - 1) < 1e-3   # continuity, one step
 
 
-@pytest.mark.parametrize("wall", [True, False])
-def test_wall_repulsion(mode, wall):
+# (pair_coeff of atom 1's type, of atom 2's type, extra pair_style keywords, whether the pair is repelled)
+REPULSION_PAIRS = {
+    "fluid-wall": ("", " boundary", "", True),
+    "fluid-fluid": ("", "", "", False),
+    "fluid-solid": ("", " solid 1000", "", False),                  # the seed's coupling: SPH pressure alone
+    "solid-wall": (" solid 1000", " boundary", "", True),           # a body landing on a wall
+    "fluid-solid-extrapolated": ("", " solid 1000", " interface extrapolate 0 0 0", True),   # solids are walls
+    "solid-solid-extrapolated": (" solid 1000", " solid 1000", " interface extrapolate 0 0 0", False),
+}
+
+
+@pytest.mark.parametrize("pair", list(REPULSION_PAIRS))
+def test_wall_repulsion(mode, pair):
     """'repulsion D r0' (Monaghan 1994) adds mu D ((r0/r)^12 - (r0/r)^4)/r^2 r_ab,
-    mu = 2 m_a m_b/(m_a + m_b), to a fluid-wall pair closer than r0, and
-    nothing to a fluid-fluid pair: the force with it minus the force without."""
+    mu = 2 m_a m_b/(m_a + m_b), to a pair closer than r0 of a boundary particle
+    and a fluid or SPH-LSM particle, and with 'interface extrapolate' of a fluid
+    and an SPH-LSM particle; nothing to others: the force with it minus the
+    force without."""
     D, r0 = 30.0, 0.01
+    coeff1, coeff2, extra, repelled = REPULSION_PAIRS[pair]
     forces = []
-    for extra in ("", f"repulsion {D} {r0}"):
-        cmds, h = two_particles("laminar 1e-3", extra)
+    for rep_args in ("", f" repulsion {D} {r0}"):
+        cmds, h = two_particles("laminar 1e-3", extra + rep_args)
         cmds = [c.replace("create_box 1 box", "create_box 2 box").replace("mass 1 0.001", "mass * 0.001")
                 for c in cmds[:-1] if not c.startswith("pair_coeff")]
-        cmds += ["set atom 2 type 2", "mass 2 0.003", f"pair_coeff 1 1 {RHO0} {C0}",
-                 f"pair_coeff 2 2 {RHO0} {C0}" + (" boundary" if wall else ""), "run 0"]
+        cmds += ["set atom 2 type 2", "mass 2 0.003", f"pair_coeff 1 1 {RHO0} {C0}{coeff1}",
+                 f"pair_coeff 2 2 {RHO0} {C0}{coeff2}", "pair_coeff 1 2", "run 0"]
         forces.append(harness.run(mode, cmds, atoms=["f"]).check()["f"])
     d = -np.array([0.006, 0.004, -0.003])                 # x_a - x_b
     rsq = d @ d
     s4 = (r0 * r0 / rsq) ** 2
-    rep = 2 * 0.001 * 0.003 / 0.004 * D * (s4 ** 3 - s4) / rsq * d if wall else np.zeros(3)
-    assert np.linalg.norm(rep) > (50 if wall else -1)    # a strong push at r = 0.78 r0 (96 N)
+    rep = 2 * 0.001 * 0.003 / 0.004 * D * (s4 ** 3 - s4) / rsq * d if repelled else np.zeros(3)
+    assert np.linalg.norm(rep) > (50 if repelled else -1)    # a strong push at r = 0.78 r0 (96 N)
     assert forces[1][0] - forces[0][0] == pytest.approx(rep, rel=1e-9, abs=1e-12)
     assert forces[1][1] - forces[0][1] == pytest.approx(-rep, rel=1e-9, abs=1e-12)
 
@@ -238,3 +256,74 @@ def test_cavitation_floor(mode, ambient):
         assert tait(floor) == pytest.approx(-ambient, rel=1e-10)
     else:
         assert res.variables["rmin"] < RHO0 * (1 - 2.0e4 / B) ** (1 / GAMMA) - 1.0    # well below that floor
+
+
+def extrapolation_scene(densities, g=(0.0, 0.0, -9.81)):
+    """A solid particle (SPH-LSM type 2, atom 1) at x = -0.002 beside the x = 0 plane
+    where 2 MPI ranks split the box, 12 fluid particles around it on both sides,
+    and a second solid particle (atom 14) with no fluid in reach; no viscosity."""
+    rng = np.random.default_rng(7)
+    h, rho_s = 0.012, 2000.0
+    xs = np.array([-0.002, 0.0, 0.0]) + rng.uniform(-0.014, 0.014, size=(12, 3))
+    xs[:, 2] = np.abs(xs[:, 2]) + 0.003                 # the fluid above the solid particle
+    xs = np.round(xs, 6)
+    rho_f = rng.uniform(*densities, size=12)
+    cmds = ["units si", "dimension 3", "boundary f f f", "atom_style atomic", "atom_modify map array",
+            "region box block -0.1 0.1 -0.1 0.1 -0.1 0.1 units box", "create_box 2 box",
+            "create_atoms 2 single -0.002 0.0 0.0 units box"]
+    cmds += [f"create_atoms 1 single {x:.6f} {y:.6f} {z:.6f} units box" for x, y, z in xs]
+    cmds += ["create_atoms 2 single -0.06 -0.06 -0.06 units box", "mass 1 0.001", "mass 2 0.002",
+             "fix rho all property/atom d_rho ghost yes", "set atom 1 d_rho 1020.0", "set atom 14 d_rho 1003.0"]
+    cmds += [f"set atom {k + 2} d_rho {r:.6f}" for k, r in enumerate(rho_f)]
+    cmds += [f"pair_style sphlsm/fluid {h} viscosity none interface extrapolate {g[0]} {g[1]} {g[2]}",
+             f"pair_coeff 1 1 {RHO0} {C0}", f"pair_coeff 2 2 {RHO0} {C0} solid {rho_s}",
+             "comm_modify vel yes", "run 0"]
+    return cmds, h, xs, np.round(rho_f, 6), rho_s
+
+
+@pytest.mark.parametrize("densities", [(1000.0, 1012.0), (985.0, 999.0)], ids=["compressed", "suction"])
+def test_interface_extrapolate(mode, densities):
+    """'interface extrapolate gx gy gz' (Adami et al. 2012): an SPH-LSM particle
+    takes the density of P = sum_f W (P_f + rho_f g.(x_i - x_f)) / sum_f W, held
+    at or above P = 0 (suction: all fluid below rho0, so rho0), a solid particle
+    with no fluid in reach keeps its density, and the fluid feels the solid with
+    that density, across the ranks' boundary too (the ghost copy is sent anew)."""
+    g = np.array([0.0, 0.0, -9.81])
+    cmds, h, xs, rho_f, rho_s = extrapolation_scene(densities, g)
+    res = harness.run(mode, cmds, atoms=["d_rho", "f"]).check()
+    xi = np.array([-0.002, 0.0, 0.0])
+    r = np.linalg.norm(xs - xi, axis=1)
+    w = np.where(r < 2 * h, wendland(np.minimum(r, 2 * h), h)[0], 0.0)
+    assert (w > 0).sum() >= 6 and (xs[w > 0, 0] > 0).sum() >= 2    # fluid in reach on both ranks' sides
+    p = (w * (tait(rho_f) + rho_f * ((xi - xs) @ g))).sum() / w.sum()
+    rho_i = RHO0 * (1 + max(p, 0.0) * GAMMA / (C0 ** 2 * RHO0)) ** (1 / GAMMA)
+    if densities[1] < RHO0:
+        assert p < 0 and rho_i == RHO0
+    assert res["d_rho"][0] == pytest.approx(rho_i, rel=1e-12)
+    assert res["d_rho"][13] == 1003.0
+    # the pressure force of every fluid particle, by hand, with that density for the solid
+    xa = np.vstack([xi, xs])
+    rho = np.concatenate([[rho_i], rho_f])
+    m = np.concatenate([[0.002 * RHO0 / rho_s], np.full(12, 0.001)])
+    fluid = np.arange(1, 13)
+    f = np.zeros((13, 3))
+    for a in fluid:
+        for b in range(13):
+            d = xa[a] - xa[b]
+            rab = np.linalg.norm(d)
+            if b == a or rab >= 2 * h:
+                continue
+            f[a] += -0.001 * m[b] * (tait(rho[a]) / rho[a] ** 2 + tait(rho[b]) / rho[b] ** 2) * wendland(rab, h)[1] * d / rab
+    assert res["f"][1:13] == pytest.approx(f[1:13], rel=1e-9, abs=1e-12 * np.abs(f).max())
+
+
+def test_interface_extrapolate_restart(tmp_path):
+    """The interface setting and its gravity vector travel in a restart file: the
+    restarted job (no pair_style given) extrapolates the same density."""
+    cmds, *_ = extrapolation_scene((1000.0, 1012.0))
+    first = harness.run("plain", cmds, atoms=["d_rho"]).check()
+    harness.run("plain", cmds + ["set atom 1 d_rho 1020.0", f"write_restart {tmp_path}/e.restart"]).check()
+    again = ["atom_modify map array", f"read_restart {tmp_path}/e.restart", "fix rho all property/atom d_rho ghost yes",
+             "comm_modify vel yes", "run 0"]
+    res = harness.run("plain", again, atoms=["d_rho"]).check()
+    assert res["d_rho"][0] != 1020.0 and res["d_rho"][0] == pytest.approx(first["d_rho"][0], rel=1e-14)

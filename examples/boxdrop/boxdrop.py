@@ -50,10 +50,11 @@ def reference_height(rhos, dp, dim, W, D, a=A):
     return D + d * (b / W) ** (dim - 1) - d + b / 2, "floats"
 
 
-def run(rhos, tend, dp, dim, mode, average, E, out=None, scene=None, a=A, v0=0.0, every=0.1, mach=0.1):
+def run(rhos, tend, dp, dim, mode, average, E, out=None, scene=None, a=A, v0=0.0, every=0.1, mach=0.1,
+        interface="continuity"):
     scene = scene or SCENE[dim]
     args = ["-var", "dim", str(dim), "-var", "rhos", str(rhos), "-var", "dp", str(dp), "-var", "E", str(E),
-            "-var", "a", str(a), "-var", "v0", str(v0), "-var", "mach", str(mach), "-var", "drive", "1"]
+            "-var", "a", str(a), "-var", "v0", str(v0), "-var", "mach", str(mach), "-var", "ipress", interface, "-var", "drive", "1"]
     for k in ("W", "D", "Ht", "Hw"):
         args += ["-var", k, str(scene[k])]
     lmp = start(mode, HERE / "in.boxdrop", args, out / f"log.{dim}d.rhos{rhos:g}" if out else None)
@@ -102,6 +103,8 @@ def main(argv=None):
     ap.add_argument("--v0", type=float, default=0.0, help="initial vertical velocity of the box (m/s)")
     ap.add_argument("--check-every", type=float, default=0.1, help="time between the stability checks (s)")
     ap.add_argument("--mach", type=float, default=0.1, help="Mach number of the fastest expected speed (sets c0)")
+    ap.add_argument("--interface", default="continuity", choices=["continuity", "extrapolate"],
+                    help="SPH-LSM pressure: by continuity (the seed's) or extrapolated from the fluid (Adami et al. 2012)")
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--plots", action="store_true")
     ap.add_argument("--out")
@@ -116,7 +119,7 @@ def main(argv=None):
         scene["Ht"] = scene["Hw"] = scene["D"] + 0.1 + a.a + 0.1
     runs, metrics = [], []
     for rhos in a.rhos:
-        r = run(rhos, a.tend, dp, a.dim, a.mode, a.average, a.E, out, scene, a.a, a.v0, a.check_every, a.mach)
+        r = run(rhos, a.tend, dp, a.dim, a.mode, a.average, a.E, out, scene, a.a, a.v0, a.check_every, a.mach, a.interface)
         runs.append(r)
         err = (r["y_mean"] - r["y_ref"]) / dp    # in particle spacings
         metrics.append(metric(f"height_rhos{rhos:g}_in_dp", r["y_mean"], r["y_ref"], err, 1.0))
@@ -125,7 +128,7 @@ def main(argv=None):
         metrics.append(metric(f"energy_gain_rhos{rhos:g}", r["energy_gain"], 0.0, r["energy_gain"], 0.05))
         print(f"rhos = {rhos:g} ({r['fate']}): centre {r['y_mean']:.4f} m (range {r['y_min']:.4f}-{r['y_max']:.4f} over the "
               f"last {a.average} s), buoyancy {r['y_ref']:.4f} m, error {err:+.2f} dp; max |rho/rho0-1| "
-              f"{100 * r['worst']['rho_dev']:.2f} %, fluid inside {r['worst']['fluid_inside']}, "
+              f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.1f} s), fluid inside {r['worst']['fluid_inside']}, "
               f"stable {r['stable']}{' (' + r['failure'].splitlines()[0] + ')' if r['failure'] else ''}, "
               f"{r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s to t = {r['tend']:.2f} s")
     summary = write_summary(out, f"boxdrop{a.dim}d", runs, metrics,

@@ -38,6 +38,8 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0, phys::PREC_DOUBLE};
+  extrapolate = 0;
+  gravity[0] = gravity[1] = gravity[2] = 0.0;
   comm_forward = 1;
   no_virial_fdotr_compute = 1;    // full list: the virial from the pair terms
   restartinfo = 1;
@@ -102,6 +104,13 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
 
   comm->forward_comm(this);
   eos_all(nall);
+  if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
+    if (params.precision == phys::PREC_DOUBLE) extrapolate_solids<double>();
+    else extrapolate_solids<float>();
+    comm->forward_comm(this);
+    for (int i = 0; i < nall; i++)
+      if (roles[atom->type[i]] == phys::ROLE_SOLID) pack_atom(i);
+  }
 
   phys::sph_dispatch(params, [&](auto variant) {
     if (vflag_either) compute_pairs<decltype(variant), 1>();
@@ -121,7 +130,7 @@ template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
   const T *const pk = packed_as<T>();
   double **f = atom->f;
   const phys::FluidParams<T> prm = phys::fluid_params_as<T>(params);
-  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>();
+  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>(extrapolate);
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
@@ -157,25 +166,52 @@ template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
 
 void PairSPHLSMFluid::eos_all(int nall)
 {
-  const double *rho = atom->dvector[irho];
-  double **x = atom->x;
-  double **v = atom->v;
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const int *type = atom->type;
-  const bool single = params.precision != phys::PREC_DOUBLE;
   for (int i = 0; i < nall; i++) {
-    const int t = type[i];
-    double row[phys::SPH_NPACK];
-    soundspeed[i] = phys::sph_pack(row, x[i], v[i], rho[i], roles[t], rho0[t], c0[t], gamma[t],
-                                   rmass ? rmass[i] : mass[t], mass_scale[t], fixed_mass[t]);
-    for (int k = 0; k < phys::SPH_NPACK; k++) {
-      const long at = phys::sph_packed_index(nmax, i, k);
-      if (single) packed_f[at] = float(row[k]);
-      else packed[at] = row[k];
-    }
+    pack_atom(i);
     drho[i] = viscmax[i] = 0.0;
     xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::pack_atom(int i)
+{
+  const double *rho = atom->dvector[irho];
+  const double *rmass = atom->rmass;
+  const int t = atom->type[i];
+  double row[phys::SPH_NPACK];
+  soundspeed[i] = phys::sph_pack(row, atom->x[i], atom->v[i], rho[i], roles[t], rho0[t], c0[t], gamma[t],
+                                 rmass ? rmass[i] : atom->mass[t], mass_scale[t], fixed_mass[t]);
+  const bool single = params.precision != phys::PREC_DOUBLE;
+  for (int k = 0; k < phys::SPH_NPACK; k++) {
+    const long at = phys::sph_packed_index(nmax, i, k);
+    if (single) packed_f[at] = float(row[k]);
+    else packed[at] = row[k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   interface extrapolate: every owned SPH-LSM particle takes the density of
+   the pressure extrapolated from the fluid in reach (Adami et al. 2012),
+   held at or above 0 (no suction); with no fluid in reach it keeps its own
+------------------------------------------------------------------------- */
+
+template <class T> void PairSPHLSMFluid::extrapolate_solids()
+{
+  const T *const pk = packed_as<T>();
+  const long n = nmax;
+  const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
+  double *rho = atom->dvector[irho];
+  const int *type = atom->type;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int t = type[i];
+    if (roles[t] != phys::ROLE_SOLID) continue;
+    const int *const jlist = list->firstneigh[i];
+    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
+    rho[i] = phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, list->numneigh[i],
+                                            neighbour, packed_value, rho[i], rho0[t], c0[t], gamma[t]);
   }
 }
 
@@ -197,6 +233,8 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.precision = phys::PREC_DOUBLE;
   nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
   params.rep_d = params.rep_r0sq = 0.0;
+  extrapolate = 0;
+  gravity[0] = gravity[1] = gravity[2] = 0.0;
   int iarg = 1;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "kernel") == 0) {
@@ -243,6 +281,21 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       params.rep_r0sq = r0 * r0;
       params.repulsion = params.rep_d > 0.0 ? 1 : 0;
       iarg += 3;
+    } else if (strcmp(arg[iarg], "interface") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid interface", error);
+      if (strcmp(arg[iarg + 1], "continuity") == 0) {
+        extrapolate = 0;
+        iarg += 2;
+      } else if (strcmp(arg[iarg + 1], "extrapolate") == 0) {
+        if (iarg + 5 > narg)
+          utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid interface extrapolate (gx gy gz: the gravity vector)",
+                                  error);
+        extrapolate = 1;
+        for (int d = 0; d < 3; d++) gravity[d] = utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+        iarg += 5;
+      } else
+        error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid interface must be continuity or extrapolate gx gy gz, got {}",
+                   arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "precision") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid precision", error);
       if (strcmp(arg[iarg + 1], "double") == 0) params.precision = phys::PREC_DOUBLE;
@@ -387,6 +440,9 @@ void PairSPHLSMFluid::init_style()
   if (irho < 0 || flag != 1 || cols != 0)
     error->all(FLERR, "Pair style sphlsm/fluid requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
   if (!comm->ghost_velocity) error->all(FLERR, "Pair style sphlsm/fluid requires 'comm_modify vel yes'");
+  if (extrapolate && !params.repulsion && comm->me == 0)
+    error->warning(FLERR, "Pair style sphlsm/fluid interface extrapolate without repulsion D r0: nothing keeps the "
+                          "fluid out of the bodies (add 'repulsion D r0', e.g. D = 5 g H, r0 = the particle spacing)");
   params.dim = domain->dimension;
   params.hinv = 1.0 / params.h;
   params.norm = phys::sph_kernel_norm(params.kernel, params.dim, params.h);
@@ -461,14 +517,22 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
 void PairSPHLSMFluid::write_restart_settings(FILE *fp)
 {
   fwrite(&params, sizeof(params), 1, fp);
+  fwrite(&extrapolate, sizeof(int), 1, fp);
+  fwrite(gravity, sizeof(double), 3, fp);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &params, sizeof(params), 1, fp, nullptr, error);
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &params, sizeof(params), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &extrapolate, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, gravity, sizeof(double), 3, fp, nullptr, error);
+  }
   MPI_Bcast(&params, sizeof(params), MPI_CHAR, 0, world);
+  MPI_Bcast(&extrapolate, 1, MPI_INT, 0, world);
+  MPI_Bcast(gravity, 3, MPI_DOUBLE, 0, world);
 }
 
 /* ---------------------------------------------------------------------- */

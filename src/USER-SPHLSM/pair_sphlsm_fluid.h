@@ -68,6 +68,8 @@ class PairSPHLSMFluid : public Pair {
   double *ambient;               // per type: ambient pressure (pair_coeff ... ambient Pa), 0: none
   double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
+  int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
+  double gravity[3];             // its gravity vector
   int irho;                      // index of d_rho
   int nmax;
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
@@ -83,6 +85,8 @@ class PairSPHLSMFluid : public Pair {
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
+  void pack_atom(int i);
+  template <class T> void extrapolate_solids();
   template <class Var, int VIRIAL> void compute_pairs();    // Var: a phys::SPHVariant
 };
 

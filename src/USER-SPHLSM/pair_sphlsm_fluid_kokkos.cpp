@@ -128,8 +128,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   nlocal = atom->nlocal;
   rmass_flag = atom->rmass_flag;
   irho_kk = irho;
-  pair_table = phys::sph_pair_table<double>();
-  pair_table_f = phys::sph_pair_table<float>();
+  pair_table = phys::sph_pair_table<double>(extrapolate);
+  pair_table_f = phys::sph_pair_table<float>(extrapolate);
   params_f = phys::fluid_params_as<float>(params);
   vflag_global_on = vflag_global;
   vflag_atom_on = vflag_atom;
@@ -146,7 +146,18 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   const int inum = list->inum;
 
   copymode = 1;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, atom->nlocal + atom->nghost), *this);
+  const int nall = atom->nlocal + atom->nghost;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, nall), *this);
+  if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidExtrapolate>(0, inum), *this);
+    atomKK->modified(execution_space, DVECTOR_MASK);
+    copymode = 0;
+    comm->forward_comm(this);
+    copymode = 1;
+    atomKK->sync(execution_space, DVECTOR_MASK);
+    dvector = atomKK->k_dvector.view<DeviceType>();
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidRepackSolid>(0, nall), *this);
+  }
   EV_FLOAT ev;
   phys::sph_dispatch(params, [&](auto variant) {
     using Var = decltype(variant);
@@ -181,6 +192,11 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_
 template <class DeviceType>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidEOS, const int &i) const
 {
+  pack_atom_kk(i);
+}
+
+template <class DeviceType> KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::pack_atom_kk(int i) const
+{
   const int t = type(i);
   const TypeProps &p = d_props(t);
   const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, vi[3] = {v(i, 0), v(i, 1), v(i, 2)};
@@ -192,6 +208,46 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
     if (d_packed_f.extent(0) > 0) d_packed_f(at) = float(row[k]);
     else d_packed(at) = row[k];
   }
+}
+
+/* ----------------------------------------------------------------------
+   interface extrapolate (as the plain style's extrapolate_solids): an owned
+   SPH-LSM particle takes the density of the pressure extrapolated from the
+   fluid in reach; then the SPH-LSM rows, ghosts included, are packed anew
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidExtrapolate,
+                                                                        const int &ii) const
+{
+  const int i = d_ilist(ii);
+  const TypeProps &p = d_props(type(i));
+  if (p.role != phys::ROLE_SOLID) return;
+  const double rho_old = dvector(irho_kk, i);
+  dvector(irho_kk, i) = d_packed_f.extent(0) > 0 ? extrapolated_density<float>(i, p, rho_old)
+                                                 : extrapolated_density<double>(i, p, rho_old);
+}
+
+template <class DeviceType>
+template <class T>
+KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_density(int i, const TypeProps &p,
+                                                                                     double rho_old) const
+{
+  const int *const nb = &d_neighbors(i, 0);
+  const long nstride = d_neighbors.stride(1);
+  const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
+  const T *const pk = packed_as<T>();
+  const long np = npacked;
+  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, d_numneigh(i), neighbour,
+                                        packed_value, rho_old, p.rho0, p.c0, p.gamma);
+}
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidRepackSolid,
+                                                                        const int &i) const
+{
+  if (d_props(type(i)).role == phys::ROLE_SOLID) pack_atom_kk(i);
 }
 
 /* ----------------------------------------------------------------------

@@ -21,6 +21,8 @@ PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
 namespace LAMMPS_NS {
 
 struct TagSPHLSMFluidEOS {};
+struct TagSPHLSMFluidExtrapolate {};
+struct TagSPHLSMFluidRepackSolid {};
 template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
@@ -57,6 +59,10 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   void unpack_forward_comm(int, int, double *) override;
 
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidExtrapolate, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidRepackSolid, const int &) const;
+  KOKKOS_INLINE_FUNCTION void pack_atom_kk(int) const;
+  template <class T> KOKKOS_INLINE_FUNCTION double extrapolated_density(int, const TypeProps &, double) const;
   template <class Var, int EVFLAG>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<Var, EVFLAG>, const int &, EV_FLOAT &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;

@@ -390,10 +390,24 @@ namespace phys {
     return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
   }
 
-  /// Which pairs take the optional wall repulsion: a fluid and a boundary particle.
-  SPHLSM_INLINE bool sph_repels(int role_a, int role_b)
+  /// Which pairs take the optional wall repulsion: a boundary particle and a
+  /// fluid or SPH-LSM particle, and, with `solid_walls` (pair_style ...
+  /// interface extrapolate, where SPH-LSM particles are walls to the fluid
+  /// as Adami's are), a fluid and an SPH-LSM particle.  Body and wall: with
+  /// the body's pressure extrapolated, nothing else keeps a body that lands on
+  /// the floor out of it (the kernel gradient vanishes as two particles meet:
+  /// in examples/boxdrop, 2-D, 9 x 9, rho_s = 1500, the body's bottom row sank
+  /// to 0.08 spacings from the floor's top row).  Fluid and body: extrapolated
+  /// pressures do not keep the fluid out of a body of particles either (21
+  /// fluid particles entered that box through its leading face as it sank).
+  SPHLSM_INLINE bool sph_repels(int role_a, int role_b, bool solid_walls)
   {
-    return (role_a == ROLE_FLUID && role_b == ROLE_BOUNDARY) || (role_a == ROLE_BOUNDARY && role_b == ROLE_FLUID);
+    const auto wall = [solid_walls](int r) { return r == ROLE_BOUNDARY || (solid_walls && r == ROLE_SOLID); };
+    const auto repelled = [](int r) { return r == ROLE_FLUID || r == ROLE_SOLID; };
+    const auto one_way = [&](int a, int b) {
+      return wall(a) && repelled(b) && !(a == ROLE_SOLID && b == ROLE_SOLID);
+    };
+    return one_way(role_a, role_b) || one_way(role_b, role_a);
   }
 
   /// The three pair rules above as tables indexed by SPH_NROLES role_a + role_b,
@@ -405,14 +419,14 @@ namespace phys {
     T interacts[SPH_NROLES * SPH_NROLES], diffuses[SPH_NROLES * SPH_NROLES], repels[SPH_NROLES * SPH_NROLES];
   };
 
-  template <class T> inline SPHPairTable<T> sph_pair_table()
+  template <class T> inline SPHPairTable<T> sph_pair_table(bool solid_walls)
   {
     SPHPairTable<T> t;
     for (int a = 0; a < SPH_NROLES; a++)
       for (int b = 0; b < SPH_NROLES; b++) {
         t.interacts[SPH_NROLES * a + b] = sph_interacts(a, b) ? T(1) : T(0);
         t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b) ? T(1) : T(0);
-        t.repels[SPH_NROLES * a + b] = sph_repels(a, b) ? T(1) : T(0);
+        t.repels[SPH_NROLES * a + b] = sph_repels(a, b, solid_walls) ? T(1) : T(0);
       }
     return t;
   }
@@ -864,6 +878,47 @@ namespace phys {
   template <class T> inline T sph_cavitation_density(T rho0, T c0, T gamma, T pa)
   {
     return rho0 * pow(T(1) - pa * gamma / (c0 * c0 * rho0), T(1) / gamma);
+  }
+
+  /// Tait density at pressure P, the inverse of tait_pressure: rho0 (1 + P/B)^(1/gamma).
+  template <class T> SPHLSM_INLINE T tait_density(T p, T rho0, T c0, T gamma)
+  {
+    return rho0 * pow(T(1) + p * gamma / (c0 * c0 * rho0), T(1) / gamma);
+  }
+
+  /// Density of an SPH-LSM particle i with the pressure extrapolated from the
+  /// fluid around it (pair_style sphlsm/fluid interface extrapolate; Adami,
+  /// Hu & Adams 2012, their Eq. 27, without the body's own acceleration):
+  ///   P_i = sum_f W_if (P_f + rho_f g.(x_i - x_f)) / sum_f W_if
+  /// over the fluid particles f in reach, g the gravity vector, held at or
+  /// above 0 (no suction at a body's face, as DualSPHysics' density floor for
+  /// boundaries), and turned into a density by the inverse Tait equation with
+  /// the type's rho0, c0, gamma.  With no fluid in reach: rho_old.  pk(j, k):
+  /// the packed values (sph_pack), neigh(jj): the neighbours.
+  template <class Neigh, class Packed>
+  SPHLSM_INLINE double sph_extrapolated_density(int kernel, int dim, double h, const double g[3], int i, int jnum,
+                                                const Neigh neigh, const Packed pk, double rho_old, double rho0,
+                                                double c0, double gamma)
+  {
+    const double a = sph_kernel_norm(kernel, dim, h), hinv = 1.0 / h, cut2 = 4.0 * h * h;
+    const double xi = double(pk(i, PK_X)), yi = double(pk(i, PK_X + 1)), zi = double(pk(i, PK_X + 2));
+    double sw = 0.0, swp = 0.0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = neigh(jj);
+      if (int(pk(j, PK_ROLE)) != ROLE_FLUID) continue;
+      const double dx = xi - double(pk(j, PK_X)), dy = yi - double(pk(j, PK_X + 1)), dz = zi - double(pk(j, PK_X + 2));
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cut2) continue;
+      const double q = sqrt(rsq) * hinv;
+      const double w = kernel == KERNEL_WENDLAND ? sph_kernel_q<double, KERNEL_WENDLAND>(q, a, hinv).w
+                                                 : sph_kernel_q<double, KERNEL_CUBIC>(q, a, hinv).w;
+      const double rho = double(pk(j, PK_RHO)), p = double(pk(j, PK_PRHO2)) * rho * rho;
+      sw += w;
+      swp += w * (p + rho * (g[0] * dx + g[1] * dy + g[2] * dz));
+    }
+    if (!(sw > 0.0)) return rho_old;
+    const double p = swp / sw;
+    return tait_density(p > 0.0 ? p : 0.0, rho0, c0, gamma);
   }
 
   /// A density held at or above its type's floor: rho0 for DualSPHysics' dynamic boundary particles

@@ -298,9 +298,16 @@ int main()
         2 * 0.003 * 0.001 / 0.004 * 30.0 * 4080.0 / 0.25e-4, 1e-12);
   close("repulsion zero at r0", sph_repulsion(1e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
   close("repulsion zero beyond r0", sph_repulsion(2e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
-  close("repulsion pairs", (sph_repels(ROLE_FLUID, ROLE_BOUNDARY) && sph_repels(ROLE_BOUNDARY, ROLE_FLUID) &&
-                            !sph_repels(ROLE_FLUID, ROLE_FLUID) && !sph_repels(ROLE_FLUID, ROLE_SOLID) &&
-                            !sph_repels(ROLE_SOLID, ROLE_BOUNDARY)) ? 1.0 : 0.0, 1.0, 0.0);
+  for (int sw = 0; sw < 2; sw++) {
+    const bool w = sw == 1;    // interface extrapolate: SPH-LSM particles are walls to the fluid
+    close(w ? "repulsion pairs, solid walls" : "repulsion pairs",
+          (sph_repels(ROLE_FLUID, ROLE_BOUNDARY, w) && sph_repels(ROLE_BOUNDARY, ROLE_FLUID, w) &&
+           !sph_repels(ROLE_FLUID, ROLE_FLUID, w) && sph_repels(ROLE_FLUID, ROLE_SOLID, w) == w &&
+           sph_repels(ROLE_SOLID, ROLE_FLUID, w) == w && sph_repels(ROLE_SOLID, ROLE_BOUNDARY, w) &&
+           sph_repels(ROLE_BOUNDARY, ROLE_SOLID, w) && !sph_repels(ROLE_SOLID, ROLE_SOLID, w) &&
+           !sph_repels(ROLE_BOUNDARY, ROLE_BOUNDARY, w) && !sph_repels(ROLE_NONE, ROLE_BOUNDARY, w))
+              ? 1.0 : 0.0, 1.0, 0.0);
+  }
 
   // symplectic density corrector: exact for drho = 0, second order otherwise
   close("density corrector at rest", sph_density_corrector(1000.0, 0.0, 1000.0, 1e-3), 1000.0, 0.0);
@@ -347,7 +354,7 @@ int main()
       const FluidParticle<double> b = {P(j, PK_RHO), P(j, PK_PRHO2), P(j, PK_CS), P(j, PK_MASS), P(j, PK_V),
                                        P(j, PK_V + 1), P(j, PK_V + 2)};
       const auto o = sph_fluid_pair<double, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(
-          prm, a, b, d[0], d[1], d[2], rsq, sph_diffuses(ROLE_FLUID, rj), sph_repels(ROLE_FLUID, rj));
+          prm, a, b, d[0], d[1], d[2], rsq, sph_diffuses(ROLE_FLUID, rj), sph_repels(ROLE_FLUID, rj, false));
       want[0] += o.fx;
       want[1] += o.fy;
       want[2] += o.fz;
@@ -359,8 +366,8 @@ int main()
     }
     close("row: some neighbours in reach", inreach > 3 && inreach < jnum - 3 ? 1.0 : 0.0, 1.0, 0.0);
     auto nb = [&neigh](int jj) { return neigh[jj]; };
-    const SPHPairTable<double> td = sph_pair_table<double>();
-    const SPHPairTable<float> tf = sph_pair_table<float>();
+    const SPHPairTable<double> td = sph_pair_table<double>(false);
+    const SPHPairTable<float> tf = sph_pair_table<float>(false);
     const FluidParams<float> prmf = fluid_params_as<float>(prm);
     auto Pf = [&](int j, int k) { return pkf[sph_packed_index(n, j, k)]; };
     const FluidRowSums rd = sph_fluid_row<SPHVariant<double, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 1>(
