@@ -105,15 +105,21 @@ CASES = {
                    [P("dp=0.08 0.2 s", ["--dp", "0.08", "--tend", "0.2"], 0.08)],
                    [P(f"dp={d}", ["--dp", str(d), "--tend", "2.0"], d) for d in (0.08, 0.04)]),
     "boxdrop2d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (rho_s = 500)", boxdrop_error,
-                  [P("dp=0.02 a=0.1", ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6",
-                                       "--average", "0.3", "--rhos", "500"], 0.02, a=0.1)],
-                  [P(f"dp={d}", ["--dp", str(d), "--tend", "4.0", "--rhos", "500"], d) for d in (0.02, 0.01)]),
+                  [P(f"dp=0.02 a=0.1{' ' + lab if lab else ''}",
+                     ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6", "--average", "0.3",
+                      "--rhos", "500", "--interface", iface], 0.02, a=0.1, option=bool(lab))
+                   for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))],
+                  [P(f"dp={d}{' ' + lab if lab else ''}", ["--dp", str(d), "--tend", "4.0", "--rhos", "500",
+                                                           "--interface", iface], d, option=bool(lab))
+                   for d in (0.025, 0.02, 0.01) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
     "boxdrop3d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (3-D, rho_s = 500)",
                   boxdrop_error,
                   [P("dp=0.05 0.3 s", ["--dim", "3", "--dp", "0.05", "--tend", "0.3", "--average", "0.1", "--rhos", "500"],
                      0.05)],
-                  [P(f"dp={d}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average", "1.2", "--rhos", "500"], d)
-                   for d in (0.05, 0.025)]),
+                  [P(f"dp={d}{' ' + lab if lab else ''}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average",
+                                                           "1.2", "--rhos", "500", "--interface", iface], d,
+                     option=bool(lab))
+                   for d in (0.05, 0.025) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
     "plate2d": ("examples/plate/plate.py", "|mean mid-span deflection / thin plate - 1|",
                 max_error("deflection_thin_plate"),
                 [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],

@@ -13,9 +13,12 @@ each, in turn, --reps times:
   frozen:  fix sphlsm/interface removed, the identities kept as they are (the
            SPH-LSM terms are computed, the reassignment is not);
   none:    every SPH-LSM particle set back to LSM (no SPH-LSM terms: the box
-           no longer feels the water; the cost of an uncoupled step).
+           no longer feels the water; the cost of an uncoupled step);
+  extrapolated: as coupled, with the pair's 'interface extrapolate' (the
+           SPH-LSM pressures from the fluid's, a second forward comm).
 Reassignment = (coupled - frozen) / coupled, SPH-LSM terms = (frozen - none)
-/ coupled, medians of the per-rep times.  Plain on 1 rank and Kokkos-OpenMP
+/ coupled, extrapolation = (extrapolated - coupled) / coupled (these two first, in
+turn, the other three after them), medians of the per-rep times.  Plain on 1 rank and Kokkos-OpenMP
 on 2 threads, each in its own process.  Metrics: steps/s coupled (ours)
 against uncoupled (peer), and the two fractions.
 """
@@ -44,7 +47,11 @@ def worker(a):
         lmp.command("run 500 pre no post no")
     nsl = lmp.extract_fix("iface", 0, 1, 3)
     lmp.command("thermo_style custom step time")    # the example's refers to fix iface
-    times = {"coupled": [], "frozen": [], "none": []}
+    times = {"coupled": [], "frozen": [], "none": [], "coupled_beside_extrapolated": [], "extrapolated": []}
+    def v(name):
+        return float(lmp.extract_variable(name))
+    pair = (f"pair_style sphlsm/fluid {v('h')} viscosity artificial {v('alpha')} delta 0.1 "
+            f"repulsion {v('Drep')} {v('r0') * v('dp')}")    # as in.boxdrop's; the same style keeps its coefficients
 
     def timed(name):
         lmp.command("run 2 post no")    # setup outside the timing
@@ -52,6 +59,11 @@ def worker(a):
         lmp.command(f"run {a.steps} pre no post no")
         times[name].append(time.perf_counter() - t0)
 
+    for rep in range(a.reps):    # first (the water 'none' lets into the box would blow up the repulsion)
+        timed("coupled_beside_extrapolated")
+        lmp.command(pair + f" interface extrapolate 0 {-v('g')} 0")
+        timed("extrapolated")
+        lmp.command(pair)
     for rep in range(a.reps):
         timed("coupled")
         lmp.command("unfix iface")
@@ -84,13 +96,17 @@ def main():
         med = {k: statistics.median(v) / a.steps for k, v in res["times"].items()}
         detail[label] = {"s_per_step": med, "natoms": res["natoms"], "n_sphlsm": res["n_sphlsm"],
                          "reassignment_fraction": (med["coupled"] - med["frozen"]) / med["coupled"],
-                         "sphlsm_terms_fraction": (med["frozen"] - med["none"]) / med["coupled"]}
+                         "sphlsm_terms_fraction": (med["frozen"] - med["none"]) / med["coupled"],
+                         "extrapolation_fraction": (med["extrapolated"] - med["coupled_beside_extrapolated"])
+                         / med["coupled_beside_extrapolated"]}
         metrics.append({"name": f"steps_per_s_{label}", "ours": 1 / med["coupled"], "peer": 1 / med["none"],
                         "unit": "steps/s (coupled / uncoupled)"})
         metrics.append({"name": f"reassignment_fraction_{label}", "ours": detail[label]["reassignment_fraction"],
                         "peer": 1.0, "unit": "fraction of a step"})
         metrics.append({"name": f"sphlsm_terms_fraction_{label}", "ours": detail[label]["sphlsm_terms_fraction"],
                         "peer": 1.0, "unit": "fraction of a step"})
+        metrics.append({"name": f"extrapolation_fraction_{label}", "ours": detail[label]["extrapolation_fraction"],
+                        "peer": 1.0, "unit": "fraction of a step (interface extrapolate over continuity)"})
     result = {"bench": "coupling", "machine": common.machine(),
               "case": f"examples/boxdrop/in.boxdrop, rhos 500, after {a.warmup} s", "steps": a.steps, "reps": a.reps,
               "detail": detail, "metrics": metrics}

@@ -69,9 +69,10 @@ def test_coupling_bench_quick(tmp_path):
     b = json.loads((tmp_path / "bench.json").read_text())
     names = {m["name"] for m in b["metrics"]}
     assert {"steps_per_s_plain", "steps_per_s_kk_2threads", "reassignment_fraction_plain",
-            "sphlsm_terms_fraction_kk_2threads"} <= names
+            "sphlsm_terms_fraction_kk_2threads", "extrapolation_fraction_plain", "extrapolation_fraction_kk_2threads"} <= names
     for label, d in b["detail"].items():
         assert d["n_sphlsm"] > 0, f"{label}: the box never touched the water, nothing was measured"
         assert all(t > 0 for t in d["s_per_step"].values())
         # differences of noisy timings: finite and a fraction, not a sign
         assert -0.5 < d["reassignment_fraction"] < 1 and -0.5 < d["sphlsm_terms_fraction"] < 1
+        assert -0.5 < d["extrapolation_fraction"] < 1
