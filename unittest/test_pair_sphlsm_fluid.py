@@ -199,8 +199,9 @@ REPULSION_PAIRS = {
     "fluid-wall": ("", " boundary", "", True),
     "fluid-fluid": ("", "", "", False),
     "fluid-solid": ("", " solid 1000", "", False),                  # the seed's coupling: SPH pressure alone
-    "solid-wall": (" solid 1000", " boundary", "", True),           # a body landing on a wall
+    "solid-wall": (" solid 1000", " boundary", "", False),
     "fluid-solid-extrapolated": ("", " solid 1000", " interface extrapolate 0 0 0", True),   # solids are walls
+    "solid-wall-extrapolated": (" solid 1000", " boundary", " interface extrapolate 0 0 0", True),   # a landing body
     "solid-solid-extrapolated": (" solid 1000", " solid 1000", " interface extrapolate 0 0 0", False),
 }
 
@@ -208,10 +209,10 @@ REPULSION_PAIRS = {
 @pytest.mark.parametrize("pair", list(REPULSION_PAIRS))
 def test_wall_repulsion(mode, pair):
     """'repulsion D r0' (Monaghan 1994) adds mu D ((r0/r)^12 - (r0/r)^4)/r^2 r_ab,
-    mu = 2 m_a m_b/(m_a + m_b), to a pair closer than r0 of a boundary particle
-    and a fluid or SPH-LSM particle, and with 'interface extrapolate' of a fluid
-    and an SPH-LSM particle; nothing to others: the force with it minus the
-    force without."""
+    mu = 2 m_a m_b/(m_a + m_b), to a pair closer than r0 of a boundary and a
+    fluid particle, and with 'interface extrapolate' of an SPH-LSM particle and
+    a fluid or boundary particle; nothing to others: the force with it minus
+    the force without."""
     D, r0 = 30.0, 0.01
     coeff1, coeff2, extra, repelled = REPULSION_PAIRS[pair]
     forces = []

@@ -390,22 +390,22 @@ namespace phys {
     return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
   }
 
-  /// Which pairs take the optional wall repulsion: a boundary particle and a
-  /// fluid or SPH-LSM particle, and, with `solid_walls` (pair_style ...
-  /// interface extrapolate, where SPH-LSM particles are walls to the fluid
-  /// as Adami's are), a fluid and an SPH-LSM particle.  Body and wall: with
-  /// the body's pressure extrapolated, nothing else keeps a body that lands on
-  /// the floor out of it (the kernel gradient vanishes as two particles meet:
-  /// in examples/boxdrop, 2-D, 9 x 9, rho_s = 1500, the body's bottom row sank
-  /// to 0.08 spacings from the floor's top row).  Fluid and body: extrapolated
-  /// pressures do not keep the fluid out of a body of particles either (21
+  /// Which pairs take the optional wall repulsion: a fluid and a boundary
+  /// particle, and with `solid_walls` (pair_style ... interface extrapolate,
+  /// where SPH-LSM particles are walls to the fluid, as Adami's are) also an
+  /// SPH-LSM particle and a fluid or boundary particle.  With the body's
+  /// pressure extrapolated nothing else keeps a body that lands on the floor
+  /// out of it (the kernel gradient vanishes as two particles meet: in
+  /// examples/boxdrop, 2-D, 9 x 9, rho_s = 1500, the body's bottom row sank to
+  /// 0.08 spacings from the floor's top row), nor the fluid out of the body (21
   /// fluid particles entered that box through its leading face as it sank).
+  /// Without `solid_walls` (the seed's continuity) the body's own density
+  /// holds both off, and its pairs take no repulsion.
   SPHLSM_INLINE bool sph_repels(int role_a, int role_b, bool solid_walls)
   {
-    const auto wall = [solid_walls](int r) { return r == ROLE_BOUNDARY || (solid_walls && r == ROLE_SOLID); };
-    const auto repelled = [](int r) { return r == ROLE_FLUID || r == ROLE_SOLID; };
-    const auto one_way = [&](int a, int b) {
-      return wall(a) && repelled(b) && !(a == ROLE_SOLID && b == ROLE_SOLID);
+    const auto one_way = [solid_walls](int a, int b) {
+      if (a == ROLE_BOUNDARY) return b == ROLE_FLUID || (solid_walls && b == ROLE_SOLID);
+      return solid_walls && a == ROLE_SOLID && b == ROLE_FLUID;
     };
     return one_way(role_a, role_b) || one_way(role_b, role_a);
   }

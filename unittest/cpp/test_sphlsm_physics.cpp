@@ -303,8 +303,8 @@ int main()
     close(w ? "repulsion pairs, solid walls" : "repulsion pairs",
           (sph_repels(ROLE_FLUID, ROLE_BOUNDARY, w) && sph_repels(ROLE_BOUNDARY, ROLE_FLUID, w) &&
            !sph_repels(ROLE_FLUID, ROLE_FLUID, w) && sph_repels(ROLE_FLUID, ROLE_SOLID, w) == w &&
-           sph_repels(ROLE_SOLID, ROLE_FLUID, w) == w && sph_repels(ROLE_SOLID, ROLE_BOUNDARY, w) &&
-           sph_repels(ROLE_BOUNDARY, ROLE_SOLID, w) && !sph_repels(ROLE_SOLID, ROLE_SOLID, w) &&
+           sph_repels(ROLE_SOLID, ROLE_FLUID, w) == w && sph_repels(ROLE_SOLID, ROLE_BOUNDARY, w) == w &&
+           sph_repels(ROLE_BOUNDARY, ROLE_SOLID, w) == w && !sph_repels(ROLE_SOLID, ROLE_SOLID, w) &&
            !sph_repels(ROLE_BOUNDARY, ROLE_BOUNDARY, w) && !sph_repels(ROLE_NONE, ROLE_BOUNDARY, w))
               ? 1.0 : 0.0, 1.0, 0.0);
   }
