@@ -439,11 +439,16 @@ namespace phys {
   /// the largest speed).  Zero at r0 and continuous there; only the 1/r^12
   /// part matters at contact, so a particle cannot be pressed between wall
   /// particles (DBC alone lets it in: the pressure sum of a regular wall
-  /// lattice has no minimum at its surface).
+  /// lattice has no minimum at its surface).  Below r0/10 the coefficient is
+  /// that of r0/10 (10^12 times D): finite for coincident particles (r = 0),
+  /// since the pair loop multiplies it by 0 for pairs that do not repel, and
+  /// 0 times inf is NaN.  (Two fluid particles pressed into the film under a
+  /// sinking box merge to the last bit: doc/validation.md.)
   template <class T> SPHLSM_INLINE T sph_repulsion(T rsq, T d, T r0sq, T ma, T mb)
   {
-    const T s2 = r0sq / rsq, s4 = s2 * s2;
-    return rsq < r0sq ? T(2) * ma * mb / (ma + mb) * d * (s4 * s4 * s4 - s4) / rsq : T(0);
+    const T r2 = rsq > T(0.01) * r0sq ? rsq : T(0.01) * r0sq;
+    const T s2 = r0sq / r2, s4 = s2 * s2;
+    return rsq < r0sq ? T(2) * ma * mb / (ma + mb) * d * (s4 * s4 * s4 - s4) / r2 : T(0);
   }
 
   /// The mass a particle has in SPH sums: `fixed` (rho0 times the volume it

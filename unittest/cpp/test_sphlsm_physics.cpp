@@ -275,6 +275,13 @@ int main()
               close("repulsion added", rab.fx - ab.fx, crep * 0.006, 1e-10);
               close("repulsion antisymmetric", rab.fz, -rba.fz, 1e-13);
               close("repulsion off: nothing", R ? 0.0 : rab.fy - ab.fy, 0.0, 0.0);
+              // coincident particles (two fluid particles merged in a film): no force, nothing non-finite
+              for (int rp = 0; rp < 2; rp++) {
+                const auto cc = sph_fluid_pair<double, K, V, D, X, R>(prm, a, b, 0.0, 0.0, 0.0, 0.0, true, rp == 1);
+                const double all = cc.fx + cc.fy + cc.fz + cc.drho_a + cc.drho_b + cc.xw_a + cc.xw_b + cc.visc_rate;
+                close("coincident: finite", std::isfinite(all) ? 1.0 : 0.0, 1.0, 0.0);
+                close("coincident: no force", std::fabs(cc.fx) + std::fabs(cc.fy) + std::fabs(cc.fz), 0.0, 0.0);
+              }
               close("pair fx antisymmetric", ab.fx, -ba.fx, 1e-13);
               close("pair fz antisymmetric", ab.fz, -ba.fz, 1e-13);
               close("pair drho symmetric", ab.drho_a, ba.drho_b, 1e-13);
@@ -298,6 +305,12 @@ int main()
         2 * 0.003 * 0.001 / 0.004 * 30.0 * 4080.0 / 0.25e-4, 1e-12);
   close("repulsion zero at r0", sph_repulsion(1e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
   close("repulsion zero beyond r0", sph_repulsion(2e-4, 30.0, 1e-4, 0.002, 0.002), 0.0, 0.0);
+  close("repulsion bounded below r0/10", sph_repulsion(1e-8, 30.0, 1e-4, 0.002, 0.002),
+        sph_repulsion(1e-6, 30.0, 1e-4, 0.002, 0.002), 0.0);
+  close("repulsion finite at r = 0", std::isfinite(sph_repulsion(0.0, 30.0, 1e-4, 0.002, 0.002)) ? 1.0 : 0.0, 1.0,
+        0.0);
+  close("repulsion finite at r = 0, float",
+        std::isfinite(sph_repulsion(0.0f, 30.0f, 1e-4f, 0.002f, 0.002f)) ? 1.0 : 0.0, 1.0, 0.0);
   for (int sw = 0; sw < 2; sw++) {
     const bool w = sw == 1;    // interface extrapolate: SPH-LSM particles are walls to the fluid
     close(w ? "repulsion pairs, solid walls" : "repulsion pairs",
