@@ -2,7 +2,7 @@
 """What accuracy costs in time: every validation case over resolutions and
 options, error against its reference beside wall time, written as a report.
 
-    python3 bench/accuracy_cost.py [--quick] [--out DIR] [--report FILE] [--mode plain|kk]
+    python3 bench/accuracy_cost.py [--quick] [--cases C ...] [--update] [--out DIR] [--report FILE] [--mode plain|kk]
 
 Each point runs a validation example (examples/*/*.py) as its own process
 with the settings of the point, reads the summary.json it writes (error,
@@ -20,7 +20,12 @@ the fluid pair's (pair_style sphlsm/fluid precision float|kahan).  Cases without
 scene) report cost only.
 
 --quick runs a few small points per case (minutes; CI tests that the report
-has every case with finite numbers); the full sweep takes hours here.  Times
+has every case with finite numbers); the full sweep takes hours here, so
+--cases with --update reruns some cases and keeps the others of the folder's
+accuracy_cost.json (each case's table says how, when and in which mode its
+points ran) and the reading written by hand into the report between the
+markers of NOTES.  The store is named after the report (accuracy-cost.md:
+accuracy_cost.json; the plots img/accuracy-cost-CASE.png).  Times
 are on a shared 2-core machine: read ratios, not digits.
 """
 
@@ -201,23 +206,56 @@ def fmt(x, spec):
     return "-" if x is None else format(x, spec)
 
 
-def report(results, quick, mode, path, plots):
+def sweep_of(res):
+    """How a case's points ran: 'full' or 'quick', the mode, the date and the summed wall time."""
+    kind = "quick" if res["quick"] else "full"
+    return f"{kind} sweep, {res['mode']}, {res['date']}, {sum(r.get('wall_s', 0.0) for r in res['rows']):.0f} s"
+
+
+def merge(old, results, quick, mode):
+    """The cases of `results` (this run's: `quick`, `mode`, today) over those of `old`
+    (an earlier accuracy_cost.json, or None), in the order of CASES.  Cases of an
+    earlier file without their own sweep fields take that file's."""
+    merged = {}
+    for name, res in ((old or {}).get("cases") or {}).items():
+        if name in CASES:
+            merged[name] = {"quick": old.get("quick", True), "mode": old.get("mode", "plain"),
+                            "date": old.get("date", "unknown"), **res}
+    for name, res in results.items():
+        merged[name] = {"quick": quick, "mode": mode, "date": time.strftime("%Y-%m-%d"), **res}
+    return {name: merged[name] for name in CASES if name in merged}
+
+
+NOTES = ("<!-- reading: kept by --update -->", "<!-- /reading -->")
+
+
+def reading(path):
+    """The hand-written reading of an earlier report (between the NOTES markers), to keep."""
+    text = path.read_text() if path.exists() else ""
+    if NOTES[0] in text and NOTES[1] in text:
+        return text[text.index(NOTES[0]):text.index(NOTES[1]) + len(NOTES[1])]
+    return ""
+
+
+def report(results, path, plots, notes=""):
+    kinds = {res["quick"] for res in results.values()}
     lines = ["# What accuracy costs in time", "",
-             f"`python3 bench/accuracy_cost.py{' --quick' if quick else ''} --mode {mode}` wrote this "
-             f"({time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, shared machine: read ratios, not digits).  "
+             f"`python3 bench/accuracy_cost.py` wrote this ({time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores, "
+             "shared machine: read ratios, not digits); each case says how its points ran (`--quick` or the full "
+             "sweep, `--mode`, date, the sum of their wall times; `--update` reran only some cases).  "
              "Each point is one run of the validation example with the settings of its label; the error is the "
              "case's measure against its reference, the time the whole run's wall time, the memory the run's peak "
              "resident set.  Front: the points no cheaper point beats in error.  Order: the slope of log error "
              "against log spacing over the resolution points."
-             + (" **Quick mode**: small points, for the form of the report; the full sweep gives the numbers "
-                "to use." if quick else ""), ""]
+             + (" **Quick sweeps**: small points, for the form of the report; the full sweep gives the numbers "
+                "to use." if True in kinds else ""), ""] + ([notes, ""] if notes else [])
     for name, res in results.items():
         script, measure = CASES[name][0], CASES[name][1]
         rows = res["rows"]
         good = [r for r in rows if "failed" not in r]
         order = convergence_order(good)
         front = pareto(good)
-        lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.", "",
+        lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.  Points: {sweep_of(res)}.", "",
                   "| settings | error | wall (s) | particles | steps | particle-steps/s | peak MiB | front |",
                   "|---|---|---|---|---|---|---|---|"]
         for r in rows:
@@ -232,12 +270,12 @@ def report(results, quick, mode, path, plots):
             lines += ["", f"Observed order of convergence: {fmt(order, '.2f')}.  Cheapest point reaching "
                       + ", ".join(f"{int(100 * t)} %: {cheapest(good, t) or 'none'}" for t in (0.01, 0.05, 0.10)) + "."]
         if plots and any(r.get("error") for r in good):
-            lines += ["", f"![{name}: error against wall time](img/accuracy-cost-{name}.png)"]
+            lines += ["", f"![{name}: error against wall time](img/{Path(path).stem}-{name}.png)"]
         lines.append("")
     Path(path).write_text("\n".join(lines))
 
 
-def plot(results, folder):
+def plot(results, folder, prefix):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -255,7 +293,7 @@ def plot(results, folder):
         ax.set_ylabel("error (%)")
         ax.set_title(f"{name}: front in orange", fontsize=9)
         fig.tight_layout()
-        fig.savefig(Path(folder) / f"accuracy-cost-{name}.png", dpi=110)
+        fig.savefig(Path(folder) / f"{prefix}-{name}.png", dpi=110)
         plt.close(fig)
 
 
@@ -267,6 +305,8 @@ def main(argv=None):
     ap.add_argument("--out", help="folder for accuracy_cost.json and the plots (default: beside the report)")
     ap.add_argument("--report", default=str(ROOT / "doc/accuracy-cost.md"))
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--update", action="store_true",
+                    help="keep the other cases of the folder's accuracy_cost.json (rerun only --cases)")
     a = ap.parse_args(argv)
     results = {}
     for name in a.cases:
@@ -281,12 +321,16 @@ def main(argv=None):
         results[name] = {"rows": rows}
     out = Path(a.out) if a.out else Path(a.report).parent
     out.mkdir(parents=True, exist_ok=True)
-    (out / "accuracy_cost.json").write_text(json.dumps({"quick": a.quick, "mode": a.mode, "cases": results}, indent=2))
+    store = out / (Path(a.report).stem.replace("-", "_") + ".json")    # accuracy-cost.md: accuracy_cost.json
+    old = json.loads(store.read_text()) if a.update and store.exists() else None
+    results = merge(old, results, a.quick, a.mode)
+    store.write_text(json.dumps({"cases": results}, indent=2))
     if not a.no_plots:
         img = Path(a.report).parent / "img"
         img.mkdir(parents=True, exist_ok=True)
-        plot(results, img)
-    report(results, a.quick, a.mode, a.report, not a.no_plots)
+        plot(results, img, Path(a.report).stem)
+    notes = reading(Path(a.report)) if a.update else ""
+    report(results, a.report, not a.no_plots, notes)
     return 0
 
 

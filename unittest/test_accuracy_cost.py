@@ -44,3 +44,26 @@ def test_front_and_order():
     assert accuracy_cost.pareto(rows) == ["a", "b", "d"]
     assert accuracy_cost.convergence_order(rows) == __import__("pytest").approx(2.0, rel=1e-12)
     assert accuracy_cost.cheapest(rows, 0.05) == "b" and accuracy_cost.cheapest(rows, 0.001) is None
+
+
+def test_update_keeps_other_cases(tmp_path):
+    """--update: the rerun cases replace theirs, the others (and an old file's sweep fields) are kept, in
+    the order of CASES, and the hand-written reading of the report survives."""
+    row = {"label": "x", "h": 0.1, "option": False, "error": 0.02, "wall_s": 3.0, "particles": 10, "steps": 5,
+           "particle_steps_per_s": 16.7, "peak_MiB": 50.0}
+    old = {"quick": False, "mode": "kk", "cases": {"gate2d": {"rows": [row]}, "beam2d": {"rows": [row]},
+                                                   "gone": {"rows": [row]}}}
+    merged = accuracy_cost.merge(old, {"hydrostatic": {"rows": [dict(row, error=0.01)]},
+                                       "beam2d": {"rows": [dict(row, wall_s=7.0)]}}, True, "plain")
+    assert list(merged) == ["beam2d", "hydrostatic", "gate2d"]
+    assert merged["gate2d"]["quick"] is False and merged["gate2d"]["mode"] == "kk"
+    assert merged["beam2d"]["quick"] is True and merged["beam2d"]["rows"][0]["wall_s"] == 7.0
+    assert accuracy_cost.sweep_of(merged["gate2d"]).startswith("full sweep, kk, unknown, 3 s")
+    path = tmp_path / "r.md"
+    path.write_text(f"# old\n\n{accuracy_cost.NOTES[0]}\nwhat it says\n{accuracy_cost.NOTES[1]}\n\n## old table\n")
+    notes = accuracy_cost.reading(path)
+    accuracy_cost.report(merged, path, False, notes)
+    text = path.read_text()
+    assert "what it says" in text and "old table" not in text and text.count("## ") == 3
+    assert "Points: quick sweep, plain" in text.split("## hydrostatic")[1].split("## ")[0]
+    assert accuracy_cost.reading(tmp_path / "none.md") == ""
