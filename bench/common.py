@@ -12,13 +12,13 @@ import tempfile
 from pathlib import Path
 
 
-def run_variant(script, args, kk=False, ranks=1):
-    """Run `script --worker ARGS --logdir TMP [--kk]` and return its last JSON line."""
+def run_variant(script, args, kk=False, ranks=1, threads=2):
+    """Run `script --worker ARGS --logdir TMP [--kk]` (with `threads` OpenMP threads) and return its last JSON line."""
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, str(script), "--worker", *args, "--logdir", tmp] + (["--kk"] if kk else [])
         if ranks > 1:
             cmd = ["mpirun", "-np", str(ranks), "--bind-to", "none"] + cmd
-        env = dict(os.environ, OMP_NUM_THREADS="2" if kk else "1", OMP_PROC_BIND="false")
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads) if kk else "1", OMP_PROC_BIND="false")
         proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
         if proc.returncode != 0:
             raise RuntimeError(f"{Path(script).name} variant failed:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")

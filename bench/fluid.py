@@ -18,7 +18,10 @@ Metrics (ratio = ours/peer, higher is better):
     precision float / kahan (the peer in double);
   particle_steps_per_s_*: particles x full time steps / wall time;
   cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
-  scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k).
+  scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k);
+  mpi_efficiency_1to2_ranks: t(1 rank) / (2 t(2 ranks)), ours (plain, double)
+    against the peer's; thread_efficiency_kk_1to2_threads: the same for our
+    /kk form from 1 to 2 OpenMP threads, against the ideal 1.
 """
 
 import json
@@ -77,9 +80,9 @@ def worker(tasks, reps, kk, logdir):
     return out
 
 
-def variant(tasks, reps, kk=False, ranks=1):
+def variant(tasks, reps, kk=False, ranks=1, threads=2):
     """Median time per step of each task."""
-    res = common.run_variant(HERE, [json.dumps(tasks), "--reps", str(reps)], kk, ranks)
+    res = common.run_variant(HERE, [json.dumps(tasks), "--reps", str(reps)], kk, ranks, threads)
     return {name: statistics.median(t / s for t, s in runs) for name, runs in res.items()}
 
 
@@ -121,6 +124,15 @@ def main():
             if not prec:
                 metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * res["ours"]),
                                 "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})
+
+    # parallel efficiency, the same block: speed-up from one rank to two (ours and the peer's), and of the /kk
+    # form from one OpenMP thread to two (against the ideal 1)
+    one = variant([ours[0], main_tasks[-1]], a.reps)
+    kk1 = variant([ours[0]], a.reps, kk=True, threads=1)
+    metrics.append({"name": "mpi_efficiency_1to2_ranks", "ours": one["ours"] / (2 * mpi["ours"]),
+                    "peer": one["peer"] / (2 * mpi["peer"]), "unit": "t(1 rank) / (2 t(2 ranks))"})
+    metrics.append({"name": "thread_efficiency_kk_1to2_threads", "ours": kk1["ours"] / (2 * kk["ours"]), "peer": 1.0,
+                    "unit": "t(1 thread) / (2 t(2 threads)); peer: the ideal 1"})
 
     # cost of the optional terms: plain, 1 rank, time per step with the term off / on
     nc = max(12, n // 2)
