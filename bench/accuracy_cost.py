@@ -68,6 +68,29 @@ def no_reference(s, point):
     return None
 
 
+def against_finest(metric):
+    """Cases without a stored reference: the error is the change of the summary's `metric` from its value at the
+    finest resolution point (self-convergence; that point has none).  Set by the_finest, after the case ran."""
+    def error(s, point):
+        return None
+    error.metric = metric
+    return error
+
+
+def the_finest(rows, error):
+    """Fill in the errors of a case measured against_finest: |value / value at the smallest h - 1|."""
+    if not hasattr(error, "metric"):
+        return rows
+    good = [r for r in rows if "failed" not in r and r.get("value") is not None]
+    base = [r for r in good if not r["option"]]
+    if not base:
+        return rows
+    ref = min(base, key=lambda r: r["h"])
+    for r in good:
+        r["error"] = None if r is ref or ref["value"] == 0 else abs(r["value"] / ref["value"] - 1)
+    return rows
+
+
 def P(label, args, h, **extra):
     return dict(label=label, args=args, h=h, **extra)
 
@@ -106,9 +129,11 @@ CASES = {
                       for lab, arg in (("laminar", ["--viscosity", "laminar 1e-6"]), ("no XSPH", ["--xsph", "0"]),
                                        ("no delta", ["--delta", "0"]), ("cubic", ["--kernel", "cubic"]),
                                        ("float", ["--precision", "float"]), ("kahan", ["--precision", "kahan"]))]),
-    "dambreak3d": ("examples/dambreak3d/dambreak3d.py", "no stored reference: cost only", no_reference,
+    "dambreak3d": ("examples/dambreak3d/dambreak3d.py",
+                   "no stored experimental series: |time the pressure at P1 first exceeds 1 kPa / that of the finest "
+                   "point - 1| (self-convergence)", against_finest("P1_impact_time_s"),
                    [P("dp=0.08 0.2 s", ["--dp", "0.08", "--tend", "0.2"], 0.08)],
-                   [P(f"dp={d}", ["--dp", str(d), "--tend", "2.0"], d) for d in (0.08, 0.04)]),
+                   [P(f"dp={d}", ["--dp", str(d), "--tend", "2.0"], d) for d in (0.08, 0.06, 0.04)]),
     "boxdrop2d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (rho_s = 500)", boxdrop_error,
                   [P(f"dp=0.02 a=0.1{' ' + lab if lab else ''}",
                      ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6", "--average", "0.3",
@@ -129,9 +154,12 @@ CASES = {
                 max_error("deflection_thin_plate"),
                 [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],
                 [P(f"dp={d}", ["--dp", str(d), "--tend", "0.5"], d) for d in (0.025, 0.0125, 0.01)]),
-    "gate2d": ("examples/gate/gate.py", "no stored experimental series: cost only", no_reference,
-               [P("0.02 s", ["--tend", "0.02"], 0.001)],
-               [P("0.4 s", ["--tend", "0.4"], 0.001)]),
+    "gate2d": ("examples/gate/gate.py",
+               "no stored experimental series: |largest horizontal displacement of the free end / that of the "
+               "finest point - 1| (self-convergence)", against_finest("ux_max"),
+               # dp must divide the 2.5 mm gap and the 5 mm thickness (gate.py)
+               [P(f"dp={d:.3g} 0.03 s", ["--dp", repr(d), "--tend", "0.03"], d) for d in (0.0025, 0.00125)],
+               [P(f"dp={d:.3g}", ["--dp", repr(d), "--tend", "0.4"], d) for d in (0.0025, 0.00125, 0.0025 / 3)]),
     # the seed's precision argument: force accumulation modes on a stiff lattice (the beam's modes act on a soft
     # one, where the discretisation error hides them); time: the whole process, the double reference included;
     # particle-steps/s: the mode's own timed steps
@@ -167,8 +195,10 @@ def run_point(name, point, mode):
         if status != 0 or not summary.exists():
             return {"label": point["label"], "failed": err_text.strip().splitlines()[-1:] or ["exit " + str(status)]}
         s = json.loads(summary.read_text())
+    value = [m["value"] for m in s["metrics"] if m["name"] == error.metric] if hasattr(error, "metric") else [None]
+    value = [v if v is not None and math.isfinite(v) else None for v in value]    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
-            "error": error(s, point), "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
+            "error": error(s, point), "value": value[0] if value else None, "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
             "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
             "peak_MiB": usage.ru_maxrss / 1024.0}
 
@@ -318,7 +348,7 @@ def main(argv=None):
             print(f"{name:12s} {r['label']:22s} " + (f"failed: {r['failed']}" if "failed" in r else
                   f"error {fmt(None if r['error'] is None else 100 * r['error'], '8.3g')} %  "
                   f"{r['wall_s']:7.1f} s  {r['particles']} particles"), flush=True)
-        results[name] = {"rows": rows}
+        results[name] = {"rows": the_finest(rows, CASES[name][2])}
     out = Path(a.out) if a.out else Path(a.report).parent
     out.mkdir(parents=True, exist_ok=True)
     store = out / (Path(a.report).stem.replace("-", "_") + ".json")    # accuracy-cost.md: accuracy_cost.json

@@ -30,10 +30,16 @@ def test_quick_report(tmp_path):
             assert "failed" not in r, (name, r)
             assert r["wall_s"] > 0 and r["particles"] > 0 and r["steps"] > 0 and r["peak_MiB"] > 0
             assert r["error"] is None or math.isfinite(r["error"])
-        if case[2] is not accuracy_cost.no_reference:
+        if hasattr(case[2], "metric"):    # against the finest point: every other point has an error
+            finest = min(rows, key=lambda r: r["h"])
+            assert finest["error"] is None and all(r["error"] is not None for r in rows if r is not finest)
+            assert all(r["value"] is None or math.isfinite(r["value"]) for r in rows)
+            assert len(rows) == 1 or all(r["value"] is not None for r in rows)
+        elif case[2] is not accuracy_cost.no_reference:
             assert all(r["error"] is not None for r in rows)
             assert f"Cheapest point reaching 1 %:" in text.split(f"## {name} ")[1].split("\n## ")[0]
-        assert (tmp_path / "img" / f"accuracy-cost-{name}.png").exists() or case[2] is accuracy_cost.no_reference
+        # a plot of error against time where some point has an error
+        assert (tmp_path / "img" / f"accuracy-cost-{name}.png").exists() == any(r["error"] for r in rows), name
 
 
 def test_front_and_order():
@@ -67,3 +73,14 @@ def test_update_keeps_other_cases(tmp_path):
     assert "what it says" in text and "old table" not in text and text.count("## ") == 3
     assert "Points: quick sweep, plain" in text.split("## hydrostatic")[1].split("## ")[0]
     assert accuracy_cost.reading(tmp_path / "none.md") == ""
+
+
+def test_against_finest():
+    err = accuracy_cost.against_finest("ux")
+    rows = [{"label": "a", "h": 0.2, "option": False, "value": 1.2, "error": None},
+            {"label": "b", "h": 0.1, "option": False, "value": 1.0, "error": None},
+            {"label": "c", "h": 0.1, "option": True, "value": 0.9, "error": None},
+            {"label": "d", "h": 0.4, "failed": ["exit 1"]}]
+    accuracy_cost.the_finest(rows, err)
+    assert rows[0]["error"] == __import__("pytest").approx(0.2) and rows[1]["error"] is None
+    assert rows[2]["error"] == __import__("pytest").approx(0.1) and "error" not in rows[3]

@@ -232,6 +232,26 @@ def test_wall_repulsion(mode, pair):
     assert forces[1][1] - forces[0][1] == pytest.approx(-rep, rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("other", ["fluid", "boundary"])
+def test_coincident_particles(mode, other, precision):
+    """A fluid particle and another (fluid: two water particles of a squeezed film can merge to the last bit;
+    or a wall particle) at one point, a third fluid particle in reach, the wall repulsion on: every force
+    finite (once, 0 times the repulsion of a pair that does not repel was NaN at r = 0), and two coincident
+    fluid particles get the same force."""
+    cmds, h = two_particles("artificial 0.1", f"repulsion 30.0 0.01 precision {precision}")
+    cmds = [c.replace("create_box 1 box", "create_box 2 box").replace("mass 1 0.001", "mass * 0.001")
+            for c in cmds[:-1] if not c.startswith("pair_coeff")]
+    cmds += ["create_atoms 1 single 0.0 0.0 0.0 units box", "set atom 3 d_rho 1010.0", "set atom 3 vx 0.3 vy -0.1 vz 0.2",
+             f"set atom 3 type {1 if other == 'fluid' else 2}", f"pair_coeff 1 1 {RHO0} {C0}",
+             f"pair_coeff 2 2 {RHO0} {C0} boundary", "pair_coeff 1 2", "run 0"]
+    f = harness.run(mode, cmds, atoms=["f"]).check()["f"]
+    assert np.isfinite(f).all(), f
+    assert np.linalg.norm(f[1]) > 0
+    if other == "fluid":
+        assert f[0] == pytest.approx(f[2], rel=1e-6, abs=1e-9)
+
+
 @pytest.mark.parametrize("ambient", [None, 2.0e4])
 def test_cavitation_floor(mode, ambient):
     """'ambient Pa': a fluid cannot be pulled below P = -Pa.  A free block

@@ -59,6 +59,12 @@ def main(argv=None):
     ap.add_argument("--nu", type=float, default=0.45)
     ap.add_argument("--cfac", type=float, default=10.0, help="c0 = cfac sqrt(g H)")
     a = ap.parse_args(argv)
+    for name, length in (("gap of the free end above the floor", 0.0025), ("gate thickness", 0.005),
+                         ("water column width", 0.1)):
+        k = length / a.dp
+        if abs(k - round(k)) > 1e-6:
+            ap.error(f"--dp {a.dp} must divide the {name} ({length} m) into whole spacings: "
+                     "e.g. 0.0025, 0.00125 or 0.0025/3")
     out = Path(a.out) if a.out else None
     if out:
         out.mkdir(parents=True, exist_ok=True)
