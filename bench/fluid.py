@@ -18,7 +18,8 @@ Metrics (ratio = ours/peer, higher is better):
     precision float / kahan (the peer in double);
   particle_steps_per_s_*: particles x full time steps / wall time;
   cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
-  scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k);
+  scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k),
+    plotted log-log in DIR/fluid_scaling.png;
   mpi_efficiency_1to2_ranks: t(1 rank) / (2 t(2 ranks)), ours (plain, double)
     against the peer's; thread_efficiency_kk_1to2_threads: the same for our
     /kk form from 1 to 2 OpenMP threads, against the ideal 1.
@@ -94,6 +95,23 @@ def pairs_within(n, cut=3 * DP):
     return n ** 3 * len(offsets) // 2
 
 
+def plot_scaling(sc, path):
+    """Time per LAMMPS step against particles, log-log, with the fitted slope and the line of slope 1."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    n, t = np.array(sc["particles"], float), np.array(sc["s_per_step"])
+    fig, ax = plt.subplots(figsize=(4.5, 3.4))
+    ax.loglog(n, t, "o-", label=f"pair sphlsm/fluid, plain, 1 rank (slope {sc['slope']:.2f})")
+    ax.loglog(n, t[0] * n / n[0], "k--", lw=0.8, label="slope 1")
+    ax.set_xlabel("particles")
+    ax.set_ylabel("time per LAMMPS step (s)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = common.parser(__doc__, worker_value=True)
     ap.add_argument("--n", type=int, default=46)
@@ -162,6 +180,8 @@ def main():
                           "slope": slope}}
     metrics.append({"name": "scaling_slope", "ours": slope, "peer": 1.0, "unit": "d log t / d log N"})
     common.write(a.out, result)
+    if a.out:
+        plot_scaling(result["scaling"], Path(a.out) / "fluid_scaling.png")
     return 0
 
 

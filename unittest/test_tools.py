@@ -62,6 +62,7 @@ def test_fluid_bench_quick(tmp_path):
     # a timing on a shared 2-core machine, 5 steps at 10 k and 30 k particles: only its sign is stable enough to
     # assert (the full benchmark measures the slope, 0.98); once 0.5 < slope was asserted and it read 0.25
     assert math.isfinite(b["scaling"]["slope"]) and b["scaling"]["slope"] > 0
+    assert (tmp_path / "fluid_scaling.png").stat().st_size > 1000
 
 
 def test_coupling_bench_quick(tmp_path):
