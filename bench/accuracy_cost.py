@@ -81,7 +81,7 @@ def the_finest(rows, error):
     """Fill in the errors of a case measured against_finest: |value / value at the smallest h - 1|."""
     if not hasattr(error, "metric"):
         return rows
-    good = [r for r in rows if "failed" not in r and r.get("value") is not None]
+    good = [r for r in rows if "failed" not in r and "gates_failed" not in r and r.get("value") is not None]
     base = [r for r in good if not r["option"]]
     if not base:
         return rows
@@ -192,15 +192,18 @@ def run_point(name, point, mode):
         wall = time.perf_counter() - t0
         err_text = errfile.read_text()
         summary = Path(tmp) / "summary.json"
-        if status != 0 or not summary.exists():
+        if not summary.exists():
             return {"label": point["label"], "failed": err_text.strip().splitlines()[-1:] or ["exit " + str(status)]}
         s = json.loads(summary.read_text())
+    # a run that ended but missed one of its own gates (stability, density, ...): its cost and error are
+    # reported, marked, and it is not offered as a cheapest setting
+    missed = [m["name"] for m in s["metrics"] if m.get("pass") is False] or (["exit " + str(status)] if status else [])
     value = [m["value"] for m in s["metrics"] if m["name"] == error.metric] if hasattr(error, "metric") else [None]
     value = [v if v is not None and math.isfinite(v) else None for v in value]    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
             "error": error(s, point), "value": value[0] if value else None, "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
             "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
-            "peak_MiB": usage.ru_maxrss / 1024.0}
+            "peak_MiB": usage.ru_maxrss / 1024.0, **({"gates_failed": missed} if missed else {})}
 
 
 
@@ -282,7 +285,7 @@ def report(results, path, plots, notes=""):
     for name, res in results.items():
         script, measure = CASES[name][0], CASES[name][1]
         rows = res["rows"]
-        good = [r for r in rows if "failed" not in r]
+        good = [r for r in rows if "failed" not in r and "gates_failed" not in r]
         order = convergence_order(good)
         front = pareto(good)
         lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.  Points: {sweep_of(res)}.", "",
@@ -292,7 +295,8 @@ def report(results, path, plots, notes=""):
             if "failed" in r:
                 lines.append(f"| {r['label']} | failed: {' '.join(r['failed'])[:80]} | | | | | | |")
                 continue
-            lines.append(f"| {r['label']} | {fmt(None if r['error'] is None else 100 * r['error'], '.3g')}"
+            missed = f" (missed: {', '.join(r['gates_failed'])})" if "gates_failed" in r else ""
+            lines.append(f"| {r['label']}{missed} | {fmt(None if r['error'] is None else 100 * r['error'], '.3g')}"
                          f"{'' if r['error'] is None else ' %'} | {r['wall_s']:.1f} | {r['particles']} | {r['steps']} | "
                          f"{fmt(r['particle_steps_per_s'], '.3g')} | {r['peak_MiB']:.0f} | "
                          f"{'yes' if r['label'] in front else ''} |")
@@ -347,7 +351,8 @@ def main(argv=None):
             r = rows[-1]
             print(f"{name:12s} {r['label']:22s} " + (f"failed: {r['failed']}" if "failed" in r else
                   f"error {fmt(None if r['error'] is None else 100 * r['error'], '8.3g')} %  "
-                  f"{r['wall_s']:7.1f} s  {r['particles']} particles"), flush=True)
+                  f"{r['wall_s']:7.1f} s  {r['particles']} particles"
+                  + (f"  missed: {r['gates_failed']}" if "gates_failed" in r else "")), flush=True)
         results[name] = {"rows": the_finest(rows, CASES[name][2])}
     out = Path(a.out) if a.out else Path(a.report).parent
     out.mkdir(parents=True, exist_ok=True)

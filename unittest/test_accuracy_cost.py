@@ -84,3 +84,17 @@ def test_against_finest():
     accuracy_cost.the_finest(rows, err)
     assert rows[0]["error"] == __import__("pytest").approx(0.2) and rows[1]["error"] is None
     assert rows[2]["error"] == __import__("pytest").approx(0.1) and "error" not in rows[3]
+
+
+def test_missed_gates_reported_not_offered(tmp_path):
+    """A run that ended but missed one of its own gates is shown (cost, error, what it missed) and is
+    neither on the front nor a cheapest setting."""
+    row = {"h": 0.1, "option": False, "wall_s": 1.0, "particles": 10, "steps": 5, "particle_steps_per_s": 50.0,
+           "peak_MiB": 50.0}
+    rows = [dict(row, label="cheap", error=0.001, gates_failed=["rho_dev"]), dict(row, label="ok", error=0.02,
+                                                                               wall_s=4.0)]
+    res = accuracy_cost.merge(None, {"beam2d": {"rows": rows}}, False, "plain")
+    accuracy_cost.report(res, tmp_path / "r.md", False)
+    text = (tmp_path / "r.md").read_text()
+    assert "| cheap (missed: rho_dev) | 0.1 % |" in text
+    assert "1 %: none, 5 %: ok" in text
