@@ -177,6 +177,17 @@ CASES = {
 }
 
 
+# the summaries' stability checks (sphlsm.run.Checks and the drivers), with or without a suffix (_rhos500)
+STABILITY = ("stable", "rho_dev", "mass_dev", "fluid_in_box", "energy_gain", "tissues_kept", "end_time",
+             "max_density_deviation", "fluid_below_plate")
+
+
+def stability_missed(names):
+    """Of the names of missed gates, those that say a run was not sound (not that it was inaccurate); a
+    process's failed exit ('exit N') counts too."""
+    return [n for n in names if n.startswith("exit ") or any(n == g or n.startswith(g + "_") for g in STABILITY)]
+
+
 def run_point(name, point, mode):
     """Run one point of case `name`; returns its row (error, wall, particles, steps, memory) or the failure."""
     script, _, error = CASES[name][:3]
@@ -195,9 +206,10 @@ def run_point(name, point, mode):
         if not summary.exists():
             return {"label": point["label"], "failed": err_text.strip().splitlines()[-1:] or ["exit " + str(status)]}
         s = json.loads(summary.read_text())
-    # a run that ended but missed one of its own gates (stability, density, ...): its cost and error are
-    # reported, marked, and it is not offered as a cheapest setting
-    missed = [m["name"] for m in s["metrics"] if m.get("pass") is False] or (["exit " + str(status)] if status else [])
+    # a run that ended but missed one of its own stability gates: its cost and error are reported, marked,
+    # and it is not offered as a cheapest setting (a coarse point that misses an accuracy tolerance is a point)
+    missed = stability_missed([m["name"] for m in s["metrics"] if m.get("pass") is False])
+    missed = missed or (["exit " + str(status)] if status else [])
     value = [m["value"] for m in s["metrics"] if m["name"] == error.metric] if hasattr(error, "metric") else [None]
     value = [v if v is not None and math.isfinite(v) else None for v in value]    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
@@ -256,6 +268,12 @@ def merge(old, results, quick, mode):
                             "date": old.get("date", "unknown"), **res}
     for name, res in results.items():
         merged[name] = {"quick": quick, "mode": mode, "date": time.strftime("%Y-%m-%d"), **res}
+    for res in merged.values():    # rows stored before the stability filter
+        for r in res["rows"]:
+            if "gates_failed" in r:
+                r["gates_failed"] = stability_missed(r["gates_failed"])
+                if not r["gates_failed"]:
+                    del r["gates_failed"]
     return {name: merged[name] for name in CASES if name in merged}
 
 
@@ -341,9 +359,12 @@ def main(argv=None):
     ap.add_argument("--no-plots", action="store_true")
     ap.add_argument("--update", action="store_true",
                     help="keep the other cases of the folder's accuracy_cost.json (rerun only --cases)")
+    ap.add_argument("--report-only", action="store_true",
+                    help="run nothing: write the report and plots again from the stored results (implies --update)")
     a = ap.parse_args(argv)
+    a.update = a.update or a.report_only
     results = {}
-    for name in a.cases:
+    for name in [] if a.report_only else a.cases:
         quick, full = CASES[name][3:]
         rows = []
         for point in (quick if a.quick else full):
