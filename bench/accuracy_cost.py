@@ -146,10 +146,10 @@ CASES = {
                   boxdrop_error,
                   [P("dp=0.05 0.3 s", ["--dim", "3", "--dp", "0.05", "--tend", "0.3", "--average", "0.1", "--rhos", "500"],
                      0.05)],
-                  [P(f"dp={d}{' ' + lab if lab else ''}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average",
+                  [P(f"dp={d:.3g}{' ' + lab if lab else ''}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average",
                                                            "1.2", "--rhos", "500", "--interface", iface], d,
                      option=bool(lab))
-                   for d in (0.05, 0.025) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
+                   for d in (0.05, 0.1 / 3, 0.025) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
     "plate2d": ("examples/plate/plate.py", "|mean mid-span deflection / thin plate - 1|",
                 max_error("deflection_thin_plate"),
                 [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],
@@ -183,9 +183,8 @@ STABILITY = ("stable", "rho_dev", "mass_dev", "fluid_in_box", "energy_gain", "ti
 
 
 def stability_missed(names):
-    """Of the names of missed gates, those that say a run was not sound (not that it was inaccurate); a
-    process's failed exit ('exit N') counts too."""
-    return [n for n in names if n.startswith("exit ") or any(n == g or n.startswith(g + "_") for g in STABILITY)]
+    """Of the names of missed gates, those that say a run was not sound (not that it was inaccurate)."""
+    return [n for n in names if any(n == g or n.startswith(g + "_") for g in STABILITY)]
 
 
 def run_point(name, point, mode):
@@ -208,8 +207,8 @@ def run_point(name, point, mode):
         s = json.loads(summary.read_text())
     # a run that ended but missed one of its own stability gates: its cost and error are reported, marked,
     # and it is not offered as a cheapest setting (a coarse point that misses an accuracy tolerance is a point)
+    # (not the exit status: the drivers exit 1 for a missed accuracy tolerance too)
     missed = stability_missed([m["name"] for m in s["metrics"] if m.get("pass") is False])
-    missed = missed or (["exit " + str(status)] if status else [])
     value = [m["value"] for m in s["metrics"] if m["name"] == error.metric] if hasattr(error, "metric") else [None]
     value = [v if v is not None and math.isfinite(v) else None for v in value]    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),

@@ -98,14 +98,17 @@ def test_missed_gates_reported_not_offered(tmp_path):
     text = (tmp_path / "r.md").read_text()
     assert "| cheap (missed: rho_dev) | 0.1 % |" in text
     assert "1 %: none, 5 %: ok" in text
+    # the quick report's beams exit 1 (coarse: their tolerance missed) and still count
+    assert "exit" not in " ".join(accuracy_cost.stability_missed(["exit 256"]))
 
 
 def test_stability_gates_only_and_report_only(tmp_path):
-    """Only stability checks (and a failed exit) mark a point as missed: a coarse beam that misses its
+    """Only stability checks mark a point as missed (not the driver's exit status, which a missed accuracy
+    tolerance sets too): a coarse beam that misses its
     accuracy tolerance is an ordinary point, in new rows and in stored ones; --report-only rewrites the
     report from the stored results without running anything."""
     assert accuracy_cost.stability_missed(["tip_cell_E10MPa_n6", "rho_dev_rhos500", "stable", "exit 256",
-                                           "deflection_thin_plate"]) == ["rho_dev_rhos500", "stable", "exit 256"]
+                                           "deflection_thin_plate"]) == ["rho_dev_rhos500", "stable"]
     row = {"h": 0.1, "option": False, "wall_s": 1.0, "particles": 10, "steps": 5, "particle_steps_per_s": 50.0,
            "peak_MiB": 50.0, "error": 0.02}
     stored = {"cases": {"beam": {"quick": False, "mode": "plain", "date": "2026-12-15",

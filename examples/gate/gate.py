@@ -72,7 +72,8 @@ def main(argv=None):
     metrics = [metric("ux_max", r["ux_max"], None, None, None),
                metric("uy_max", r["uy_max"], None, None, None),
                *r["check_metrics"],
-               metric("end_time", r["tend"], a.tend, r["tend"] / a.tend - 1, 0.01)]
+               # reached the end time (the last chunk may step past it): the error is the shortfall
+               metric("end_time", r["tend"], a.tend, min(0.0, r["tend"] / a.tend - 1), 0.01)]
     print(f"free end: ux max {1e3 * r['ux_max']:.1f} mm at t = {r['t_ux_max']:.3f} s, uy max {1e3 * r['uy_max']:.1f} mm "
           f"at t = {r['t_uy_max']:.3f} s; {r['nsub_median']:.0f} sub-steps; max |rho/rho0-1| "
           f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.2f} s), stable {r['stable']} to "
