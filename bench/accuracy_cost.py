@@ -95,6 +95,10 @@ def P(label, args, h, **extra):
     return dict(label=label, args=args, h=h, **extra)
 
 
+# the box drops' SPH-LSM pressure: the seed's (the resolution points) and the extrapolated one (an option)
+INTERFACES = (("", "continuity"), ("extrapolate", "extrapolate"))
+
+
 # case: (script, what the error is, error(summary, point), quick points, full points); h: the spacing
 CASES = {
     "beam": ("examples/beam/beam.py", "|tip deflection / Timoshenko - 1|, cell model, E = 10 MPa", beam_error,
@@ -138,10 +142,10 @@ CASES = {
                   [P(f"dp=0.02 a=0.1{' ' + lab if lab else ''}",
                      ["--dp", "0.02", "--a", "0.1", "--W", "0.4", "--D", "0.2", "--tend", "0.6", "--average", "0.3",
                       "--rhos", "500", "--interface", iface], 0.02, a=0.1, option=bool(lab))
-                   for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))],
+                   for lab, iface in INTERFACES],
                   [P(f"dp={d}{' ' + lab if lab else ''}", ["--dp", str(d), "--tend", "4.0", "--rhos", "500",
                                                            "--interface", iface], d, option=bool(lab))
-                   for d in (0.025, 0.02, 0.01) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
+                   for d in (0.025, 0.02, 0.01) for lab, iface in INTERFACES]),
     "boxdrop3d": ("examples/boxdrop/boxdrop.py", "|float height - buoyancy| / box side (3-D, rho_s = 500)",
                   boxdrop_error,
                   [P("dp=0.05 0.3 s", ["--dim", "3", "--dp", "0.05", "--tend", "0.3", "--average", "0.1", "--rhos", "500"],
@@ -149,7 +153,7 @@ CASES = {
                   [P(f"dp={d:.3g}{' ' + lab if lab else ''}", ["--dim", "3", "--dp", str(d), "--tend", "3.0", "--average",
                                                            "1.2", "--rhos", "500", "--interface", iface], d,
                      option=bool(lab))
-                   for d in (0.05, 0.1 / 3, 0.025) for lab, iface in (("", "continuity"), ("extrapolate", "extrapolate"))]),
+                   for d in (0.05, 0.1 / 3, 0.025) for lab, iface in INTERFACES]),
     "plate2d": ("examples/plate/plate.py", "|mean mid-span deflection / thin plate - 1|",
                 max_error("deflection_thin_plate"),
                 [P("dp=0.025 0.05 s", ["--dp", "0.025", "--tend", "0.05", "--window", "0.025", "0.05"], 0.025)],
@@ -209,10 +213,10 @@ def run_point(name, point, mode):
     # and it is not offered as a cheapest setting (a coarse point that misses an accuracy tolerance is a point)
     # (not the exit status: the drivers exit 1 for a missed accuracy tolerance too)
     missed = stability_missed([m["name"] for m in s["metrics"] if m.get("pass") is False])
-    value = [m["value"] for m in s["metrics"] if m["name"] == error.metric] if hasattr(error, "metric") else [None]
-    value = [v if v is not None and math.isfinite(v) else None for v in value]    # NaN: it did not happen
+    value = next((m["value"] for m in s["metrics"] if m["name"] == getattr(error, "metric", None)), None)
+    value = value if value is not None and math.isfinite(value) else None    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
-            "error": error(s, point), "value": value[0] if value else None, "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
+            "error": error(s, point), "value": value, "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
             "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
             "peak_MiB": usage.ru_maxrss / 1024.0, **({"gates_failed": missed} if missed else {})}
 

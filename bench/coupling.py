@@ -50,8 +50,7 @@ def worker(a):
     times = {"coupled": [], "frozen": [], "none": [], "coupled_beside_extrapolated": [], "extrapolated": []}
     def v(name):
         return float(lmp.extract_variable(name))
-    pair = (f"pair_style sphlsm/fluid {v('h')} viscosity artificial {v('alpha')} delta 0.1 "
-            f"repulsion {v('Drep')} {v('r0') * v('dp')}")    # as in.boxdrop's; the same style keeps its coefficients
+    pair = "pair_style " + lmp.extract_variable("pairstyle")    # in.boxdrop's; the same style keeps its coefficients
 
     def timed(name):
         lmp.command("run 2 post no")    # setup outside the timing
