@@ -410,25 +410,33 @@ namespace phys {
     return one_way(role_a, role_b) || one_way(role_b, role_a);
   }
 
-  /// The three pair rules above as tables indexed by SPH_NROLES role_a + role_b,
-  /// 1 or 0 in the loop's scalar type: a SIMD loop reads them and compares
-  /// (a vector mask) instead of branching.
+  /// The three pair rules above as bit masks: bit role_b of interacts[role_a]
+  /// (diffuses, repels) is set if the pair takes the term.  A SIMD loop shifts
+  /// and masks (sph_role_bit) instead of branching or gathering from a table.
   constexpr int SPH_NROLES = 4;
 
-  template <class T> struct SPHPairTable {
-    T interacts[SPH_NROLES * SPH_NROLES], diffuses[SPH_NROLES * SPH_NROLES], repels[SPH_NROLES * SPH_NROLES];
+  struct SPHPairTable {
+    unsigned interacts[SPH_NROLES], diffuses[SPH_NROLES], repels[SPH_NROLES];
   };
 
-  template <class T> inline SPHPairTable<T> sph_pair_table(bool solid_walls)
+  inline SPHPairTable sph_pair_table(bool solid_walls)
   {
-    SPHPairTable<T> t;
-    for (int a = 0; a < SPH_NROLES; a++)
+    SPHPairTable t;
+    for (int a = 0; a < SPH_NROLES; a++) {
+      t.interacts[a] = t.diffuses[a] = t.repels[a] = 0u;
       for (int b = 0; b < SPH_NROLES; b++) {
-        t.interacts[SPH_NROLES * a + b] = sph_interacts(a, b) ? T(1) : T(0);
-        t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b) ? T(1) : T(0);
-        t.repels[SPH_NROLES * a + b] = sph_repels(a, b, solid_walls) ? T(1) : T(0);
+        if (sph_interacts(a, b)) t.interacts[a] |= 1u << b;
+        if (sph_diffuses(a, b)) t.diffuses[a] |= 1u << b;
+        if (sph_repels(a, b, solid_walls)) t.repels[a] |= 1u << b;
       }
+    }
     return t;
+  }
+
+  /// Bit `role` of a mask of sph_pair_table.
+  SPHLSM_INLINE bool sph_role_bit(unsigned mask, int role)
+  {
+    return ((mask >> role) & 1u) != 0u;
   }
 
   /// Monaghan's (1994) repulsive boundary force, here beside the dynamic
@@ -521,8 +529,10 @@ namespace phys {
     const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
     const T vr = dvx * delx + dvy * dely + dvz * delz;    // v_ab . r_ab
     const T rdw = k.fac * rsq;                             // r_ab . grad_a W_ab
-    const T inv_r2 = T(1) / (rsq + prm.eta2);
-    const T inv_rhosum = T(1) / (a.rho + b.rho);
+    const T r2e = rsq + prm.eta2, rhosum = a.rho + b.rho;
+    const T inv_both = T(1) / (r2e * rhosum);    // one division for 1/(r^2 + eta^2) and 1/(rho_a + rho_b)
+    const T inv_r2 = inv_both * rhosum;
+    const T inv_rhosum = inv_both * r2e;
     const T mm = a.mass * b.mass;
     FluidPairOut<T> out;
     // pressure (and artificial viscosity) act along grad W
@@ -626,16 +636,14 @@ namespace phys {
   /// (plain sums use the loop's reduction clause).  Returned in double.
   /// Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
   template <class Var, int VIRIAL, class Neigh, class Packed, class T = typename Var::real>
-  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
+  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable &table, int i, int jnum,
                                            const Neigh neigh, const Packed pk)
   {
     constexpr bool COMP = Var::comp;
     constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
     constexpr int NQ = 7 + (VIRIAL ? 6 : 0);    // f, drho, xsph, virial
     const int ri = int(pk(i, PK_ROLE));
-    const T *const interacts = table.interacts + SPH_NROLES * ri;
-    const T *const diffuses = table.diffuses + SPH_NROLES * ri;
-    const T *const repels = table.repels + SPH_NROLES * ri;
+    const unsigned interacts = table.interacts[ri], diffuses = table.diffuses[ri], repels = table.repels[ri];
     const FluidParticle<T> a = {pk(i, PK_RHO), pk(i, PK_PRHO2), pk(i, PK_CS), pk(i, PK_MASS),
                                 pk(i, PK_V), pk(i, PK_V + 1), pk(i, PK_V + 2)};
     const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
@@ -647,11 +655,11 @@ namespace phys {
       const T delx = xi - pk(j, PK_X), dely = yi - pk(j, PK_X + 1), delz = zi - pk(j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
       const int rj = int(pk(j, PK_ROLE));
-      const bool in = valid & (rsq < cut2) & (interacts[rj] > T(0.5));
+      const bool in = valid & (rsq < cut2) & sph_role_bit(interacts, rj);
       const FluidParticle<T> b = {pk(j, PK_RHO), pk(j, PK_PRHO2), pk(j, PK_CS), pk(j, PK_MASS),
                                   pk(j, PK_V), pk(j, PK_V + 1), pk(j, PK_V + 2)};
       const auto out = sph_fluid_pair<T, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          prm, a, b, delx, dely, delz, in ? rsq : cut2, diffuses[rj] > T(0.5), repels[rj] > T(0.5));
+          prm, a, b, delx, dely, delz, in ? rsq : cut2, sph_role_bit(diffuses, rj), sph_role_bit(repels, rj));
       FluidRowTerm<T> t;
       t.q[0] = in ? out.fx : T(0);
       t.q[1] = in ? out.fy : T(0);
