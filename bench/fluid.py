@@ -17,6 +17,8 @@ Metrics (ratio = ours/peer, higher is better):
   pairs_per_s_*_float, *_kahan: the same with pair_style sphlsm/fluid
     precision float / kahan (the peer in double);
   particle_steps_per_s_*: particles x full time steps / wall time;
+  pairs_per_s_kk_2threads_vs_plain_2ranks: our /kk form on 2 threads against
+    our plain form on 2 ranks (peer = ours plain);
   cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
   scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k),
     plotted log-log in DIR/fluid_scaling.png;
@@ -142,6 +144,9 @@ def main():
             if not prec:
                 metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * res["ours"]),
                                 "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})
+    # our two forms against each other: /kk on 2 OpenMP threads against plain on 2 MPI ranks (the same pairs)
+    metrics.append({"name": "pairs_per_s_kk_2threads_vs_plain_2ranks", "ours": npairs / kk["ours"],
+                    "peer": npairs / mpi["ours"], "unit": "pair interactions/s (peer: our plain form)"})
 
     # parallel efficiency, the same block: speed-up from one rank to two (ours and the peer's), and of the /kk
     # form from one OpenMP thread to two (against the ideal 1)

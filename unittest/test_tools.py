@@ -56,7 +56,7 @@ def test_fluid_bench_quick(tmp_path):
     names = {m["name"] for m in b["metrics"]}
     assert {"pairs_per_s_plain_2ranks", "pairs_per_s_kk_2threads", "particle_steps_per_s_plain_2ranks",
             "cost_xsph", "cost_delta", "scaling_slope", "mpi_efficiency_1to2_ranks",
-            "thread_efficiency_kk_1to2_threads"} <= names
+            "thread_efficiency_kk_1to2_threads", "pairs_per_s_kk_2threads_vs_plain_2ranks"} <= names
     for m in b["metrics"]:
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == pytest.approx(m["ours"] / m["peer"])
     # a timing on a shared 2-core machine, 5 steps at 10 k and 30 k particles: only its sign is stable enough to
