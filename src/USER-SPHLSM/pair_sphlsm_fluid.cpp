@@ -130,7 +130,7 @@ template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
   const T *const pk = packed_as<T>();
   double **f = atom->f;
   const phys::FluidParams<T> prm = phys::fluid_params_as<T>(params);
-  const phys::SPHPairTable table = phys::sph_pair_table(extrapolate);
+  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>(extrapolate);
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;

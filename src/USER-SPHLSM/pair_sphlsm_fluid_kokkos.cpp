@@ -128,7 +128,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   nlocal = atom->nlocal;
   rmass_flag = atom->rmass_flag;
   irho_kk = irho;
-  pair_table = phys::sph_pair_table(extrapolate);
+  pair_table = phys::sph_pair_table<double>(extrapolate);
+  pair_table_f = phys::sph_pair_table<float>(extrapolate);
   params_f = phys::fluid_params_as<float>(params);
   vflag_global_on = vflag_global;
   vflag_atom_on = vflag_atom;
@@ -270,7 +271,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
   if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE) {
     if constexpr (std::is_same_v<T, float>)
-      r = phys::sph_fluid_row<Var, EVFLAG>(params_f, pair_table, i, d_numneigh(i), neighbour, packed_value);
+      r = phys::sph_fluid_row<Var, EVFLAG>(params_f, pair_table_f, i, d_numneigh(i), neighbour, packed_value);
     else
       r = phys::sph_fluid_row<Var, EVFLAG>(params, pair_table, i, d_numneigh(i), neighbour, packed_value);
   }

@@ -100,7 +100,8 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
     if constexpr (std::is_same_v<T, float>) return d_packed_f.data();
     else return d_packed.data();
   }
-  SPHLSM_NS::phys::SPHPairTable pair_table;
+  SPHLSM_NS::phys::SPHPairTable<double> pair_table;
+  SPHLSM_NS::phys::SPHPairTable<float> pair_table_f;
   SPHLSM_NS::phys::FluidParams<float> params_f;
 
   int nlocal, rmass_flag, first, irho_kk;

@@ -410,34 +410,48 @@ namespace phys {
     return one_way(role_a, role_b) || one_way(role_b, role_a);
   }
 
-  /// The three pair rules above as bit masks: bit role_b of interacts[role_a]
-  /// (diffuses, repels) is set if the pair takes the term.  A SIMD loop shifts
-  /// and masks (sph_role_bit) instead of branching or gathering from a table.
+  /// The three pair rules above as tables indexed by SPH_NROLES role_a + role_b,
+  /// 1 or 0 in the loop's scalar type.  The pair loop picks a neighbour's entry
+  /// of its particle's row with selects (sph_role_pick), not by indexing: a
+  /// SIMD loop would gather it.
   constexpr int SPH_NROLES = 4;
 
-  struct SPHPairTable {
-    unsigned interacts[SPH_NROLES], diffuses[SPH_NROLES], repels[SPH_NROLES];
+  template <class T> struct SPHPairTable {
+    T interacts[SPH_NROLES * SPH_NROLES], diffuses[SPH_NROLES * SPH_NROLES], repels[SPH_NROLES * SPH_NROLES];
   };
 
-  inline SPHPairTable sph_pair_table(bool solid_walls)
+  template <class T> inline SPHPairTable<T> sph_pair_table(bool solid_walls)
   {
-    SPHPairTable t;
-    for (int a = 0; a < SPH_NROLES; a++) {
-      t.interacts[a] = t.diffuses[a] = t.repels[a] = 0u;
+    SPHPairTable<T> t;
+    for (int a = 0; a < SPH_NROLES; a++)
       for (int b = 0; b < SPH_NROLES; b++) {
-        if (sph_interacts(a, b)) t.interacts[a] |= 1u << b;
-        if (sph_diffuses(a, b)) t.diffuses[a] |= 1u << b;
-        if (sph_repels(a, b, solid_walls)) t.repels[a] |= 1u << b;
+        t.interacts[SPH_NROLES * a + b] = sph_interacts(a, b) ? T(1) : T(0);
+        t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b) ? T(1) : T(0);
+        t.repels[SPH_NROLES * a + b] = sph_repels(a, b, solid_walls) ? T(1) : T(0);
       }
-    }
     return t;
   }
 
-  /// Bit `role` of a mask of sph_pair_table.
-  SPHLSM_INLINE bool sph_role_bit(unsigned mask, int role)
+  /// Row a of a table (a particle's rules against every role), held by value.
+  template <class T> struct SPHRoleRow {
+    T e0, e1, e2, e3;
+  };
+  template <class T> SPHLSM_INLINE SPHRoleRow<T> sph_role_row(const T *table, int role_a)
   {
-    return ((mask >> role) & 1u) != 0u;
+    const T *r = table + SPH_NROLES * role_a;
+    return {r[0], r[1], r[2], r[3]};
   }
+
+  /// Entry `role` (0 to SPH_NROLES - 1, held as a T) of a row: three compares and selects of values in
+  /// registers (vector masks in a SIMD loop, no gather).  With the one division of sph_fluid_pair, measured
+  /// on the fluid bench's block (1 rank, 40 steps, pair time): 2.94 s indexed (a gather), 2.69 s so.  (A
+  /// select between values loaded from memory, or a shift of a bit mask, stopped GCC 14 from vectorising
+  /// the loop: check for vgather in the plugin's sph_fluid_row symbols after changing it.)
+  template <class T> SPHLSM_INLINE T sph_role_pick(const SPHRoleRow<T> row, T role)
+  {
+    return role < T(0.5) ? row.e0 : role < T(1.5) ? row.e1 : role < T(2.5) ? row.e2 : row.e3;
+  }
+  static_assert(SPH_NROLES == 4, "sph_role_pick picks among four roles");
 
   /// Monaghan's (1994) repulsive boundary force, here beside the dynamic
   /// boundary's pressure: the force on a is c (x_a - x_b) with
@@ -636,14 +650,15 @@ namespace phys {
   /// (plain sums use the loop's reduction clause).  Returned in double.
   /// Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
   template <class Var, int VIRIAL, class Neigh, class Packed, class T = typename Var::real>
-  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable &table, int i, int jnum,
+  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
                                            const Neigh neigh, const Packed pk)
   {
     constexpr bool COMP = Var::comp;
     constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
     constexpr int NQ = 7 + (VIRIAL ? 6 : 0);    // f, drho, xsph, virial
     const int ri = int(pk(i, PK_ROLE));
-    const unsigned interacts = table.interacts[ri], diffuses = table.diffuses[ri], repels = table.repels[ri];
+    const SPHRoleRow<T> interacts = sph_role_row(table.interacts, ri), diffuses = sph_role_row(table.diffuses, ri),
+                        repels = sph_role_row(table.repels, ri);
     const FluidParticle<T> a = {pk(i, PK_RHO), pk(i, PK_PRHO2), pk(i, PK_CS), pk(i, PK_MASS),
                                 pk(i, PK_V), pk(i, PK_V + 1), pk(i, PK_V + 2)};
     const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
@@ -654,12 +669,13 @@ namespace phys {
       const int j = neigh(valid ? jj : jnum - 1);
       const T delx = xi - pk(j, PK_X), dely = yi - pk(j, PK_X + 1), delz = zi - pk(j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
-      const int rj = int(pk(j, PK_ROLE));
-      const bool in = valid & (rsq < cut2) & sph_role_bit(interacts, rj);
+      const T rj = pk(j, PK_ROLE);
+      const bool in = valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
       const FluidParticle<T> b = {pk(j, PK_RHO), pk(j, PK_PRHO2), pk(j, PK_CS), pk(j, PK_MASS),
                                   pk(j, PK_V), pk(j, PK_V + 1), pk(j, PK_V + 2)};
       const auto out = sph_fluid_pair<T, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          prm, a, b, delx, dely, delz, in ? rsq : cut2, sph_role_bit(diffuses, rj), sph_role_bit(repels, rj));
+          prm, a, b, delx, dely, delz, in ? rsq : cut2, sph_role_pick(diffuses, rj) > T(0.5),
+          sph_role_pick(repels, rj) > T(0.5));
       FluidRowTerm<T> t;
       t.q[0] = in ? out.fx : T(0);
       t.q[1] = in ? out.fy : T(0);

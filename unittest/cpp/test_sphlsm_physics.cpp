@@ -379,7 +379,8 @@ int main()
     }
     close("row: some neighbours in reach", inreach > 3 && inreach < jnum - 3 ? 1.0 : 0.0, 1.0, 0.0);
     auto nb = [&neigh](int jj) { return neigh[jj]; };
-    const SPHPairTable td = sph_pair_table(false), tf = td;
+    const SPHPairTable<double> td = sph_pair_table<double>(false);
+    const SPHPairTable<float> tf = sph_pair_table<float>(false);
     const FluidParams<float> prmf = fluid_params_as<float>(prm);
     auto Pf = [&](int j, int k) { return pkf[sph_packed_index(n, j, k)]; };
     const FluidRowSums rd = sph_fluid_row<SPHVariant<double, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 1>(
