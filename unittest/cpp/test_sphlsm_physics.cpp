@@ -221,6 +221,22 @@ int main()
         std::snprintf(name, sizeof(name), "sph_diffuses %d %d", a, b);
         close(name, sph_diffuses(a, b) ? 1.0 : 0.0, diffuse[a][b], 0.0);
       }
+    // the tables the pair loop picks from (sph_role_pick, a role held as a float) say the same
+    for (int w = 0; w < 2; w++) {
+      const SPHPairTable<float> t = sph_pair_table<float>(w == 1);
+      for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++) {
+          char name[64];
+          std::snprintf(name, sizeof(name), "sph_role_pick %d %d walls %d", a, b, w);
+          const float rb = float(b);
+          const bool got[3] = {sph_role_pick(sph_role_row(t.interacts, a), rb) > 0.5f,
+                               sph_role_pick(sph_role_row(t.diffuses, a), rb) > 0.5f,
+                               sph_role_pick(sph_role_row(t.repels, a), rb) > 0.5f};
+          const bool ok = got[0] == sph_interacts(a, b) && got[1] == sph_diffuses(a, b) &&
+                          got[2] == sph_repels(a, b, w == 1);
+          close(name, ok ? 1.0 : 0.0, 1.0, 0.0);
+        }
+    }
   }
 
   // Tait EOS: the gamma = 7 fast path is the general formula
