@@ -42,6 +42,20 @@ def test_quick_report(tmp_path):
         assert (tmp_path / "img" / f"accuracy-cost-{name}.png").exists() == any(r["error"] for r in rows), name
 
 
+def test_every_validation_case_is_swept():
+    """Every case of tools/devenv validate has a sweep here (a new validation case must be added to CASES)."""
+    import importlib.util
+    sys.path.insert(0, str(ROOT / "tools"))    # validate.py imports tools/registry.py
+    spec = importlib.util.spec_from_file_location("validate", ROOT / "tools/validate.py")
+    validate = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(validate)
+    assert set(validate.CASES) <= set(accuracy_cost.CASES)
+    # the full sweep of a validation case: at least 3 resolutions (the precision study is not one: the same
+    # lattice spacing, two lattice sizes, three accumulation modes)
+    for name in validate.CASES:
+        assert len({p["h"] for p in accuracy_cost.CASES[name][4]}) >= 3, name
+
+
 def test_front_and_order():
     rows = [{"label": "a", "h": 0.1, "option": False, "error": 0.1, "wall_s": 1.0},
             {"label": "b", "h": 0.05, "option": False, "error": 0.025, "wall_s": 4.0},
