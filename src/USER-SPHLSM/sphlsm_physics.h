@@ -446,7 +446,7 @@ namespace phys {
   /// registers (vector masks in a SIMD loop, no gather).  With the one division of sph_fluid_pair, measured
   /// on the fluid bench's block (1 rank, 40 steps, pair time): 2.94 s indexed (a gather), 2.69 s so.  (A
   /// select between values loaded from memory, or a shift of a bit mask, stopped GCC 14 from vectorising
-  /// the loop: check for vgather in the plugin's sph_fluid_row symbols after changing it.)
+  /// the loop: unittest/test_plugin.py::test_pair_loop_vectorised checks for vector gathers.)
   template <class T> SPHLSM_INLINE T sph_role_pick(const SPHRoleRow<T> row, T role)
   {
     return role < T(0.5) ? row.e0 : role < T(1.5) ? row.e1 : role < T(2.5) ? row.e2 : row.e3;
