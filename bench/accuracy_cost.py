@@ -77,11 +77,16 @@ def against_finest(metric):
     return error
 
 
+def sound(row):
+    """A point that ran and passed its stability checks: one the front, the orders and the cheapest settings use."""
+    return "failed" not in row and "gates_failed" not in row
+
+
 def the_finest(rows, error):
     """Fill in the errors of a case measured against_finest: |value / value at the smallest h - 1|."""
     if not hasattr(error, "metric"):
         return rows
-    good = [r for r in rows if "failed" not in r and "gates_failed" not in r and r.get("value") is not None]
+    good = [r for r in rows if sound(r) and r.get("value") is not None]
     base = [r for r in good if not r["option"]]
     if not base:
         return rows
@@ -306,7 +311,7 @@ def report(results, path, plots, notes=""):
     for name, res in results.items():
         script, measure = CASES[name][0], CASES[name][1]
         rows = res["rows"]
-        good = [r for r in rows if "failed" not in r and "gates_failed" not in r]
+        good = [r for r in rows if sound(r)]
         order = convergence_order(good)
         front = pareto(good)
         lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.  Points: {sweep_of(res)}.", "",

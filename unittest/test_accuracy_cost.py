@@ -44,11 +44,8 @@ def test_quick_report(tmp_path):
 
 def test_every_validation_case_is_swept():
     """Every case of tools/devenv validate has a sweep here (a new validation case must be added to CASES)."""
-    import importlib.util
-    sys.path.insert(0, str(ROOT / "tools"))    # validate.py imports tools/registry.py
-    spec = importlib.util.spec_from_file_location("validate", ROOT / "tools/validate.py")
-    validate = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(validate)
+    sys.path.insert(0, str(ROOT / "tools"))
+    import validate
     assert set(validate.CASES) <= set(accuracy_cost.CASES)
     # the full sweep of a validation case: at least 3 resolutions (the precision study is not one: the same
     # lattice spacing, two lattice sizes, three accumulation modes)
