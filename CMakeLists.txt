@@ -107,14 +107,27 @@ target_compile_options(sphlsmplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # The pair loops are SIMD loops (#pragma omp simd, no branches): they vectorise with these flags.  No errno and
 # no trapping maths let sqrt and divisions be vector instructions under a mask.  SPHLSM_NATIVE compiles for the
-# CPU that builds (as LAMMPS' INTEL package does with -xHost): AVX-512 where there is one, and hardware gathers,
-# which GCC turns off by default on CPUs with the Gather Data Sampling mitigation (it emulates them, 1.4x slower
-# here).  Turn it off to build a plugin for other machines.
+# CPU that builds (as LAMMPS' INTEL package does with -xHost).  With AVX-512 also hardware gathers, which GCC
+# turns off by default on CPUs with the Gather Data Sampling mitigation (it emulates them: 1.4x slower on such
+# an Intel CPU).  Without AVX-512 GCC's own choice: on an AMD Zen 2 (AVX2) hardware gathers made the fluid
+# bench's pair loop 1.45x slower than the emulated ones (doc/benchmarks.md).  Turn SPHLSM_NATIVE off to build
+# a plugin for other machines.
 option(SPHLSM_NATIVE "Compile for the CPU of the building machine" ON)
 include(CheckCXXCompilerFlag)
+include(CheckCXXSourceCompiles)
 set(_simd_flags -fopenmp-simd -fno-math-errno -fno-trapping-math)
+set(SPHLSM_HAS_AVX512 OFF)
 if(SPHLSM_NATIVE)
-  list(APPEND _simd_flags -march=native -mgather -mprefer-vector-width=512)
+  list(APPEND _simd_flags -march=native)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }" SPHLSM_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(SPHLSM_AVX512)
+    set(SPHLSM_HAS_AVX512 ON)
+    list(APPEND _simd_flags -mgather -mprefer-vector-width=512)
+    # the fluid pair's default list: full with hardware gathers, else half (pair_style sphlsm/fluid neigh)
+    target_compile_definitions(sphlsmplugin PRIVATE SPHLSM_HW_GATHERS)
+  endif()
 endif()
 set(_simd_ok)
 foreach(_flag IN LISTS _simd_flags)
@@ -131,4 +144,4 @@ add_executable(test_sphlsm_physics unittest/cpp/test_sphlsm_physics.cpp)
 target_include_directories(test_sphlsm_physics PRIVATE ${SPHLSM_SRC})
 target_compile_options(test_sphlsm_physics PRIVATE ${_simd_ok})    # the pair loop as the plugin compiles it
 
-message(STATUS "SPH-LSM: LAMMPS at ${LAMMPS_SOURCE_DIR}, Kokkos styles: ${SPHLSM_KOKKOS}, sizes ${_lmp_sizes}, native ${SPHLSM_NATIVE}")
+message(STATUS "SPH-LSM: LAMMPS at ${LAMMPS_SOURCE_DIR}, Kokkos styles: ${SPHLSM_KOKKOS}, sizes ${_lmp_sizes}, native ${SPHLSM_NATIVE}, AVX-512 ${SPHLSM_HAS_AVX512}")

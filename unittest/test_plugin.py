@@ -64,13 +64,15 @@ def test_kokkos_style_without_kokkos_is_an_error(need_kokkos):
 
 def test_pair_loop_vectorised():
     """Every compiled variant of the fluid pair loop (phys::sph_fluid_row, plain and /kk) is a SIMD loop with
-    vector gathers when the plugin is built for an AVX-512 CPU (SPHLSM_NATIVE, the default).  A change that
+    vector gathers when the plugin is built for an AVX-512 CPU (SPHLSM_NATIVE, the default); on an AVX2 CPU
+    every double variant is a SIMD loop (packed square roots; GCC emulates the gathers).  A change that
     stops GCC from vectorising a variant passes every other test and only costs time: a shift of a bit mask
     once made the delta-SPH and repulsion variants scalar (doc/benchmarks.md)."""
     cache = (PLUGIN.parent / "CMakeCache.txt").read_text() if (PLUGIN.parent / "CMakeCache.txt").exists() else ""
     flags = Path("/proc/cpuinfo").read_text() if Path("/proc/cpuinfo").exists() else ""
-    if "SPHLSM_NATIVE:BOOL=ON" not in cache or " avx512f" not in flags:
-        pytest.skip("the plugin is not built for an AVX-512 CPU")
+    avx512 = " avx512f" in flags
+    if "SPHLSM_NATIVE:BOOL=ON" not in cache or not (avx512 or " avx2" in flags):
+        pytest.skip("the plugin is not built for an AVX2 or AVX-512 CPU")
     try:
         asm = subprocess.run(["objdump", "-d", "-C", "--no-show-raw-insn", str(PLUGIN)], capture_output=True,
                              text=True, check=True).stdout
@@ -82,8 +84,11 @@ def test_pair_loop_vectorised():
             name = line[line.index("<") + 1:-2] if "sph_fluid_row<" in line and "@plt" not in line else None
             if name:
                 gathers[name] = 0
-        elif name and "vgather" in line:
+        elif name and ("vgather" in line if avx512 else ("vsqrtpd" in line and "ymm" in line)):
             gathers[name] += 1
     assert len(gathers) >= 96, len(gathers)    # 48 variants x (with / without the virial), each form
+    if not avx512:    # AVX2: gathers emulated by GCC, the double loops 4 pairs a vector (packed square roots);
+        gathers = {n: g for n, g in gathers.items() if "SPHVariant<double" in n}    # float ones scalar: benchmarks.md
+        assert len(gathers) >= 96, len(gathers)
     scalar = [n for n, g in gathers.items() if g == 0]
     assert not scalar, f"{len(scalar)} of {len(gathers)} variants not vectorised, e.g. {scalar[0][:300]}"
