@@ -24,6 +24,7 @@
 #endif
 
 #include <cmath>
+#include <type_traits>
 
 /// SPHLSM_SIMD(clauses): `#pragma omp simd clauses` before a pair loop on CPUs
 /// (the loops are branch-free for it; -fopenmp-simd enables it); nothing in
@@ -642,17 +643,80 @@ namespace phys {
     T visc_rate;
   };
 
-  /// The pair loop of pair sphlsm/fluid, both forms: particle i over its jnum
-  /// neighbours j = neigh(jj) of a full list, pk(j, k) its packed values
-  /// (sph_pack, sph_packed_index).  One SIMD loop on CPUs, without branches (a pair out of
-  /// reach or without SPH contributes zero by selects).  T = double or float;
-  /// COMP: Neumaier-compensated sums, kept per lane in SPHLSM_LANES(T) lanes
-  /// (plain sums use the loop's reduction clause).  Returned in double.
-  /// Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
-  template <class Var, int VIRIAL, class Neigh, class Packed, class T = typename Var::real>
-  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
-                                           const Neigh neigh, const Packed pk)
+  /// The neighbours of i within the support (rsq < cut2, as sph_fluid_row decides) among its jnum
+  /// neighbours neigh(jj), written to near; returns how many.  A row of the pair loop over
+  /// them alone computes what it computes over the whole list (those beyond add zero) without the
+  /// list's skin: about a third of its pairs.
+  template <class Neigh, class Packed, class T>
+  SPHLSM_INLINE int sph_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2, int *near)
   {
+    const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
+    int m = 0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = neigh(jj);
+      const T dx = xi - pk(j, PK_X), dy = yi - pk(j, PK_X + 1), dz = zi - pk(j, PK_X + 2);
+      near[m] = j;    // kept when in reach: no branch
+      m += (dx * dx + dy * dy + dz * dz < cut2) ? 1 : 0;
+    }
+    return m;
+  }
+
+  /// A half list's row adds nothing to the neighbours (a full list's row: every pair is summed from both ends).
+  struct SPHNoScatter {
+    template <int XSPH, int VIRIAL, class T> SPHLSM_INLINE void put(int, const FluidRowTerm<T> &) const {}
+    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE void add(int, const Neigh) const {}
+  };
+
+  /// Where a half list's row adds what a pair gives its neighbour j (plain form: one thread per
+  /// rank, so no two writers): acc[SPH_NACC j + q], q = 0-2 the force, 3 the density rate, 4-6 the
+  /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
+  /// pair's virial into vhalf[6j..] (the other half is the row's).  The SIMD loop stores each
+  /// neighbour's share in stage (SPH_NSTAGE rows of `stride` >= the row's length: contiguous
+  /// vector stores), then add() adds them one neighbour at a time: a vector loop without
+  /// AVX-512's scatters takes the lanes apart for every value.
+  constexpr int SPH_NSTAGE = 14, SPH_NACC = 8;
+  struct SPHScatter {
+    double *acc, *vhalf;
+    double *stage;
+    long stride;
+    template <int XSPH, int VIRIAL, class T> SPHLSM_INLINE void put(int jj, const FluidRowTerm<T> &u) const
+    {
+      for (int q = 0; q < 4; q++) stage[q * stride + jj] = double(u.q[q]);
+      if (XSPH)
+        for (int q = 4; q < 7; q++) stage[q * stride + jj] = double(u.q[q]);
+      if (VIRIAL)
+        for (int q = 7; q < 13; q++) stage[q * stride + jj] = double(u.q[q]);
+      stage[13 * stride + jj] = double(u.visc_rate);
+    }
+    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE void add(int jnum, const Neigh neigh) const
+    {
+      for (int jj = 0; jj < jnum; jj++) {
+        double *const a = acc + long(SPH_NACC) * neigh(jj);
+        for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += stage[q * stride + jj];
+        const double vr = stage[13 * stride + jj];
+        a[7] = vr > a[7] ? vr : a[7];
+        if (VIRIAL)
+          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
+      }
+    }
+  };
+
+  /// The pair loop of pair sphlsm/fluid, both forms: particle i over its jnum
+  /// neighbours j = neigh(jj), pk(j, k) their packed values (sph_pack,
+  /// sph_packed_index).  Of a full list (scatter an SPHNoScatter): i's sums
+  /// only; of a half list (each pair once, Newton's third law), also what
+  /// each pair gives j, added by scatter.add (SPHScatter).  One SIMD loop on
+  /// CPUs, without branches (a pair out of reach or without SPH contributes
+  /// zero by selects).  T = double or float; COMP: Neumaier-compensated sums
+  /// of i's terms, kept per lane in SPHLSM_LANES(T) lanes (plain sums use the
+  /// loop's reduction clause; j's terms are added in double).  Returned in
+  /// double.  Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
+  template <class Var, int VIRIAL, class Neigh, class Packed, class Scatter = SPHNoScatter,
+            class T = typename Var::real>
+  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
+                                           const Neigh neigh, const Packed pk, const Scatter scatter = Scatter())
+  {
+    constexpr bool HALF = !std::is_same_v<Scatter, SPHNoScatter>;
     constexpr bool COMP = Var::comp;
     constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
     constexpr int NQ = 7 + (VIRIAL ? 6 : 0);    // f, drho, xsph, virial
@@ -692,6 +756,18 @@ namespace phys {
       t.q[11] = delx * t.q[2];
       t.q[12] = dely * t.q[2];
       t.visc_rate = in ? out.visc_rate : T(0);
+      if constexpr (HALF) {    // j's share: the opposite force, its density rate and XSPH sum, the same virial
+        FluidRowTerm<T> u;
+        for (int d = 0; d < 3; d++) u.q[d] = -t.q[d];
+        u.q[3] = in ? out.drho_b : T(0);
+        const T xwb = (XSPH && in) ? out.xw_b : T(0);
+        u.q[4] = xwb * (a.vx - b.vx);
+        u.q[5] = xwb * (a.vy - b.vy);
+        u.q[6] = xwb * (a.vz - b.vz);
+        for (int k = 7; k < 13; k++) u.q[k] = t.q[k];
+        u.visc_rate = t.visc_rate;
+        scatter.template put<XSPH, VIRIAL>(jj, u);    // padding lanes (COMP) write past the row: never added
+      }
       return t;
     };
 
@@ -746,6 +822,7 @@ namespace phys {
         vmax = double(vm[k]) > vmax ? double(vm[k]) : vmax;
       }
     }
+    if constexpr (HALF) scatter.template add<XSPH, VIRIAL>(jnum, neigh);
     FluidRowSums r;
     for (int d = 0; d < 3; d++) {
       r.f[d] = tot[d];

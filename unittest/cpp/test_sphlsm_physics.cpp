@@ -422,6 +422,70 @@ int main()
       std::snprintf(what, sizeof(what), "%s viscmax", names[m]);
       close(what, rows[m]->viscmax, want[7], tol);
     }
+
+    // a half list (each pair once, j's share scattered: the plain form) gives every atom what the full list
+    // (every pair from both ends: the /kk form) gives it: all 40 atoms, all pairs, double with the virial and kahan
+    auto half_vs_full = [&](auto var, auto P_, const auto &prm_, const auto &table_, const char *name, double tol) {
+      using Var = decltype(var);
+      constexpr long stride = n + SPHLSM_LANES(float);    // a row and its COMP padding
+      double acc[SPH_NACC * n] = {}, vh[6 * n] = {}, stage[SPH_NSTAGE * stride];
+      const SPHScatter sc = {acc, vh, stage, stride};
+      int all[n], above[n];
+      double err = 0.0, scale[5] = {0, 0, 0, 0, 0}, vfull[6] = {0, 0, 0, 0, 0, 0}, vhalf[6] = {0, 0, 0, 0, 0, 0};
+      FluidRowSums full[n];
+      for (int i = 0; i < n; i++) {
+        int m = 0, k = 0;
+        for (int j = 0; j < n; j++)
+          if (j != i) all[m++] = j;
+        for (int j = i + 1; j < n; j++) above[k++] = j;
+        full[i] = sph_fluid_row<Var, 1>(prm_, table_, i, m, [&all](int jj) { return all[jj]; }, P_);
+        const FluidRowSums r = sph_fluid_row<Var, 1>(prm_, table_, i, k, [&above](int jj) { return above[jj]; }, P_, sc);
+        double *const a = acc + SPH_NACC * i;
+        for (int d = 0; d < 3; d++) {
+          a[d] += r.f[d];
+          a[4 + d] += r.xsph[d];
+        }
+        a[3] += r.drho;
+        a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
+        for (int q = 0; q < 6; q++) {
+          vh[6 * i + q] += 0.5 * r.virial[q];
+          vfull[q] += 0.5 * full[i].virial[q];
+        }
+      }
+      for (int i = 0; i < n; i++) {
+        for (int d = 0; d < 3; d++) {
+          scale[0] = std::fmax(scale[0], std::fabs(full[i].f[d]));
+          scale[2] = std::fmax(scale[2], std::fabs(full[i].xsph[d]));
+        }
+        scale[1] = std::fmax(scale[1], std::fabs(full[i].drho));
+        scale[3] = std::fmax(scale[3], full[i].viscmax);
+        for (int q = 0; q < 6; q++) vhalf[q] += vh[6 * i + q];
+      }
+      for (int q = 0; q < 6; q++) scale[4] = std::fmax(scale[4], std::fabs(vfull[q]));
+      for (int i = 0; i < n; i++) {
+        const double *const a = acc + SPH_NACC * i;
+        for (int d = 0; d < 3; d++) {
+          err = std::fmax(err, std::fabs(a[d] - full[i].f[d]) / scale[0]);
+          err = std::fmax(err, std::fabs(a[4 + d] - full[i].xsph[d]) / (Var::xsph ? scale[2] : 1.0));
+        }
+        err = std::fmax(err, std::fabs(a[3] - full[i].drho) / scale[1]);
+        err = std::fmax(err, std::fabs(a[7] - full[i].viscmax) / scale[3]);
+      }
+      for (int q = 0; q < 6; q++) err = std::fmax(err, std::fabs(vhalf[q] - vfull[q]) / scale[4]);
+      checks++;
+      if (!(err <= tol)) {
+        std::printf("FAIL %s: largest difference %.3g of the largest value, want <= %.3g\n", name, err, tol);
+        failures++;
+      }
+      close("half vs full: something to compare", scale[0] > 0 && scale[1] > 0 && (scale[2] > 0) == (Var::xsph == 1) &&
+                                                       scale[3] > 0 && scale[4] > 0 ? 1.0 : 0.0, 1.0, 0.0);
+    };
+    half_vs_full(SPHVariant<double, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(), P, prm, td,
+                 "half vs full list, double", 1e-12);
+    half_vs_full(SPHVariant<double, false, KERNEL_CUBIC, VISC_LAMINAR, DIFF_NONE, 0, 0>(), P, prm, td,
+                 "half vs full list, double laminar", 1e-12);
+    half_vs_full(SPHVariant<float, true, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(), Pf, prmf, tf,
+                 "half vs full list, kahan", 1e-5);
   }
 
   // float instantiation compiles and agrees to float precision
