@@ -1,6 +1,6 @@
 """pair_style sphlsm/fluid: a pair of particles against a hand computation
 (Eqs. 1-4, Wendland kernel, laminar and artificial viscosity, delta-SPH),
-momentum conservation in a periodic box, 1 vs 2 ranks, bad input."""
+momentum conservation in a periodic box, 1 vs 2 ranks, half vs full neighbour lists, bad input."""
 
 import math
 
@@ -113,11 +113,51 @@ def test_modes_agree(mode, box_plain):
     assert np.abs(res["f"] - box_plain["f"]).max() <= 1e-10 * np.abs(box_plain["f"]).max()
 
 
+def walled_box(neigh, newton="on"):
+    """The periodic box with its bottom rows boundary particles, every pair term on (artificial viscosity,
+    delta-SPH, wall repulsion, XSPH) and the integrator, pair_style ... neigh half or full."""
+    cmds = fluid.box((8, 7, 6), DP, c0=C0, extra_types=1, viscosity="artificial 0.1",
+                     pair_args=f"delta 0.1 repulsion 5.0 {DP} neigh {neigh}")
+    cmds.insert(1, f"newton {newton}")
+    cmds += [f"pair_coeff 2 2 {RHO0} {C0} boundary", "region low block INF INF INF INF 0 1.5 units lattice",
+             "set region low type 2", f"displace_atoms all random {0.1 * DP} {0.1 * DP} {0.1 * DP} 11 units box",
+             "variable vx atom 0.1*sin(2*PI*y/0.07)", "variable vy atom 0.1*cos(2*PI*x/0.08)",
+             "variable r atom 1000+5*sin(2*PI*x/0.08)*cos(2*PI*y/0.07)", "set group all d_rho v_r",
+             "velocity all set v_vx v_vy NULL units box", "fix sph all sphlsm/integrate xsph 0.5",
+             "variable p equal press", "variable dt equal dt", "thermo 1", "run 3"]
+    return cmds
+
+
+@pytest.fixture(scope="module")
+def walled_full():
+    return harness.run("plain", walled_box("full"), atoms=["x", "v", "f", "d_rho"], variables=["p", "dt"]).check()
+
+
+@pytest.mark.parametrize("newton, ranks", [("on", 1), ("off", 1), ("on", 2), ("off", 2)])
+def test_half_and_full_lists_agree(walled_full, newton, ranks):
+    """neigh half (each pair once, the neighbour's share added to it; ghosts' shares go home by reverse
+    comm with newton on, are dropped with it off) gives what neigh full gives (every pair from both ends):
+    positions, velocities, densities and forces after 3 steps, whose variable time step takes the largest
+    viscous rate per atom, and the virial (pressure), to round-off."""
+    res = harness.run("plain", walled_box("half", newton), atoms=["x", "v", "f", "d_rho"], variables=["p", "dt"],
+                      ranks=ranks).check()
+    assert res.nprocs == ranks
+    ref = walled_full
+    for name in ("v", "f"):
+        assert np.abs(res[name] - ref[name]).max() <= 1e-9 * np.abs(ref[name]).max(), name
+    assert np.abs(res["x"] - ref["x"]).max() <= 1e-12
+    assert np.abs(res["d_rho"] - ref["d_rho"]).max() <= 1e-9 * np.abs(ref["d_rho"] - RHO0).max()
+    assert res.variables["dt"] == pytest.approx(ref.variables["dt"], rel=1e-12)
+    assert res.variables["p"] == pytest.approx(ref.variables["p"], rel=1e-9)
+    assert abs(ref.variables["p"]) > 0.0
+
+
 @pytest.mark.parametrize("precision", ["float", "kahan"])
 def test_single_precision_close_to_double(mode, box_plain, precision, record_property):
     """precision float / kahan: the pair loop in float (compensated sums with kahan) gives the double
     forces to float accuracy (the block's positions are 0.08 m, float resolves 5e-9 m of them), not to
-    double's; momentum is conserved to float accuracy only (each pair is evaluated from both ends)."""
+    double's; momentum is conserved to float accuracy only (with neigh full each pair is evaluated from both
+    ends)."""
     cmds = [c + f" precision {precision}" if c.startswith("pair_style sphlsm/fluid") else c for c in periodic_box(3)]
     res = harness.run(mode, cmds, atoms=["f"]).check()
     ref = box_plain["f"]
@@ -133,6 +173,7 @@ def test_single_precision_close_to_double(mode, box_plain, precision, record_pro
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 precision half"),
      "precision must be double, float or kahan, got half"),
     (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid -1"), "must be > 0, got -1"),
+    (("pair_style sphlsm/fluid 0.012", "pair_style sphlsm/fluid 0.012 neigh halfway"), "neigh must be half or full, got halfway"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000.0 0"), "speed of sound c0 must be > 0, got 0"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * -5 20"), "rest density rho0 must be > 0, got -5"),
     (("pair_coeff * * 1000.0 20.0", "pair_coeff * * 1000 20 gamma 0"), "gamma must be > 0, got 0"),

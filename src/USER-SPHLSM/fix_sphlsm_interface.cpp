@@ -20,6 +20,8 @@
 #include "error.h"
 #include "force.h"
 #include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
 #include "pair_sphlsm_fluid.h"
 
 #include "sphlsm_physics.h"
@@ -35,7 +37,7 @@ using namespace SPHLSM_NS;
 ------------------------------------------------------------------------- */
 
 FixSPHLSMInterface::FixSPHLSMInterface(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), trigger_boundary(1), cutsq(0.0), pair(nullptr)
+    Fix(lmp, narg, arg), trigger_boundary(1), cutsq(0.0), pair(nullptr), list(nullptr)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix sphlsm/interface", error);
   to_sphlsm.assign(atom->ntypes + 1, 0);
@@ -97,6 +99,15 @@ void FixSPHLSMInterface::init()
   }
   const double h = pair->smoothing_length();
   cutsq = 4.0 * h * h;
+  // a full list of its own (a copy of the pair's when that is full): the pair's may be half
+  if (!kokkosable) neighbor->add_request(this, NeighConst::REQ_FULL);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHLSMInterface::init_list(int /*id*/, NeighList *ptr)
+{
+  list = ptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -152,7 +163,7 @@ int FixSPHLSMInterface::triggers(int role) const
 }
 
 /* ----------------------------------------------------------------------
-   the pair's full list: every owned solid atom looks for an SPH particle
+   a full list: every owned solid atom looks for an SPH particle
    within 2h among its own neighbours; owned atoms are retyped, ghosts get
    the new types by a forward communication
 ------------------------------------------------------------------------- */
@@ -165,7 +176,6 @@ void FixSPHLSMInterface::reassign()
   const int nlocal = atom->nlocal;
   near.assign(nlocal, 0);
 
-  NeighList *list = pair->list;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int ti = type[i];

@@ -23,6 +23,7 @@ class FixSPHLSMInterface : public Fix {
   FixSPHLSMInterface(class LAMMPS *, int, char **);
   int setmask() override;
   void init() override;
+  void init_list(int, class NeighList *) override;
   void setup_pre_force(int) override;
   void pre_force(int) override;
   double compute_vector(int) override;
@@ -39,6 +40,7 @@ class FixSPHLSMInterface : public Fix {
   double counts[NCOUNT];
   std::vector<int> near;         // per atom: an SPH particle is in reach
   class PairSPHLSMFluid *pair;
+  class NeighList *list;         // full list (plain form; the /kk form reads its pair's full list)
 
   virtual void reassign();
   virtual void count();

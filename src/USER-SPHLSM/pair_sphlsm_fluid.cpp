@@ -25,6 +25,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
@@ -34,14 +35,16 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), nmax(0), packed(nullptr), packed_f(nullptr)
+    irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0, phys::PREC_DOUBLE};
   extrapolate = 0;
+  half_list = default_half_list();
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   comm_forward = 1;
-  no_virial_fdotr_compute = 1;    // full list: the virial from the pair terms
+  comm_reverse = 5;                 // drho, xsph, viscmax of ghosts (half list, newton_pair on)
+  no_virial_fdotr_compute = 1;    // the virial from the pair terms (SPH-LSM particles' forces are not all pair forces)
   restartinfo = 1;
   single_enable = 0;
   one_coeff = 0;
@@ -68,6 +71,8 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(xsph);
   memory->destroy(viscmax);
   memory->destroy(soundspeed);
+  memory->destroy(vhalf);
+  memory->destroy(acc);
   memory->destroy(packed);
   memory->destroy(packed_f);
 }
@@ -85,6 +90,10 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->create(xsph, nmax, 3, "pair:xsph");
   memory->create(viscmax, nmax, "pair:viscmax");
   memory->create(soundspeed, nmax, "pair:soundspeed");
+  memory->destroy(vhalf);
+  memory->create(vhalf, nmax, 6, "pair:vhalf");
+  memory->destroy(acc);
+  memory->create(acc, phys::SPH_NACC * nmax, "pair:acc");
   memory->destroy(packed);
   memory->destroy(packed_f);
   if (params.precision == phys::PREC_DOUBLE) memory->create(packed, phys::SPH_NPACK * nmax, "pair:packed");
@@ -113,18 +122,32 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   }
 
   phys::sph_dispatch(params, [&](auto variant) {
-    if (vflag_either) compute_pairs<decltype(variant), 1>();
-    else compute_pairs<decltype(variant), 0>();
+    using Var = decltype(variant);
+    if (half_list) {
+      if (vflag_either) compute_pairs<Var, 1, 1>();
+      else compute_pairs<Var, 0, 1>();
+    } else {
+      if (vflag_either) compute_pairs<Var, 1, 0>();
+      else compute_pairs<Var, 0, 0>();
+    }
   });
 }
 
 /* ----------------------------------------------------------------------
    the pair loop of one compiled variant (arithmetic, kernel, viscosity,
-   diffusion, XSPH, repulsion, virial): every particle gathers over its full
-   neighbour list (phys::sph_fluid_row, the same loop as the /kk form's)
+   diffusion, XSPH, repulsion, virial), both lists: phys::sph_fluid_row,
+   the loop of the /kk form too.  HALF (pair_style ... neigh half): each
+   pair once, i's sums returned and j's added where j is (phys::SPHScatter),
+   each row over the neighbours in reach alone (phys::sph_in_reach: the
+   list's skin holds a third of its pairs); ghosts' sums go home by reverse
+   comm with newton_pair on; with it off a pair with a ghost is in the lists
+   of both ranks and the ghost's share is dropped.  Full (neigh full): every
+   particle gathers over all its neighbours, each pair from both ends.  The
+   virial: half of each pair to each end (vhalf), summed over the atoms
+   that own their halves
 ------------------------------------------------------------------------- */
 
-template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
+template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
 {
   using T = typename Var::real;
   const T *const pk = packed_as<T>();
@@ -137,26 +160,55 @@ template <class Var, int VIRIAL> void PairSPHLSMFluid::compute_pairs()
   int **firstneigh = list->firstneigh;
   const long n = nmax;
   const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
+  const int nall = atom->nlocal + atom->nghost;
+  if (VIRIAL) memset(&vhalf[0][0], 0, sizeof(double) * 6 * nall);
+  memset(acc, 0, sizeof(double) * phys::SPH_NACC * nall);
+  const long stride = HALF ? neighbor->oneatom + SPHLSM_LANES(T) : 0;    // a row and its COMP padding
+  std::vector<double> stage(phys::SPH_NSTAGE * stride);
+  const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride};
+  const T cut2 = T(4) * prm.h * prm.h;
+  std::vector<int> near(HALF ? neighbor->oneatom : 0);
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
-    const int *const jlist = firstneigh[i];
-    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
-    const phys::FluidRowSums r =
-        phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, numneigh[i], neighbour, packed_value);
+    const int *const all = firstneigh[i];
+    const auto listed = [all](int jj) { return all[jj] & NEIGHMASK; };
+    phys::FluidRowSums r;
+    if constexpr (HALF) {
+      const int jnum = phys::sph_in_reach(i, numneigh[i], listed, packed_value, cut2, near.data());
+      const int *const jlist = near.data();
+      r = phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, jnum, [jlist](int jj) { return jlist[jj]; }, packed_value,
+                                           scatter);
+    } else
+      r = phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, numneigh[i], listed, packed_value);
+    double *const a = acc + phys::SPH_NACC * i;
     for (int d = 0; d < 3; d++) {
-      f[i][d] += r.f[d];
-      xsph[i][d] = r.xsph[d];
+      a[d] += r.f[d];
+      a[4 + d] += r.xsph[d];
     }
-    drho[i] = r.drho;
-    viscmax[i] = r.viscmax;
-    if (VIRIAL) {    // half of each pair's virial (each pair is summed from both ends), as ev_tally_xyz_full
-      for (int k = 0; k < 6; k++) {
-        if (vflag_global) virial[k] += 0.5 * r.virial[k];
-        if (vflag_atom) vatom[i][k] += 0.5 * r.virial[k];
+    a[3] += r.drho;
+    a[7] = MAX(a[7], r.viscmax);
+    if (VIRIAL)
+      for (int k = 0; k < 6; k++) vhalf[i][k] += 0.5 * r.virial[k];
+  }
+  for (int k = 0; k < nall; k++) {
+    const double *const a = acc + phys::SPH_NACC * k;
+    for (int d = 0; d < 3; d++) {
+      f[k][d] += a[d];
+      xsph[k][d] = a[4 + d];
+    }
+    drho[k] = a[3];
+    viscmax[k] = a[7];
+  }
+  if (HALF && force->newton_pair) comm->reverse_comm(this);
+  if (VIRIAL) {    // as ev_tally_xyz: with newton_pair off only the owned atoms' halves
+    const int nv = force->newton_pair ? nall : atom->nlocal;
+    for (int k = 0; k < nv; k++)
+      for (int c = 0; c < 6; c++) {
+        if (vflag_global) virial[c] += vhalf[k][c];
+        if (vflag_atom) vatom[k][c] += vhalf[k][c];
       }
-    }
   }
 }
 
@@ -204,13 +256,13 @@ template <class T> void PairSPHLSMFluid::extrapolate_solids()
   const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
   double *rho = atom->dvector[irho];
   const int *type = atom->type;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
+  for (int ii = 0; ii < full_list->inum; ii++) {
+    const int i = full_list->ilist[ii];
     const int t = type[i];
     if (roles[t] != phys::ROLE_SOLID) continue;
-    const int *const jlist = list->firstneigh[i];
+    const int *const jlist = full_list->firstneigh[i];
     const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
-    rho[i] = phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, list->numneigh[i],
+    rho[i] = phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, full_list->numneigh[i],
                                             neighbour, packed_value, rho[i], rho0[t], c0[t], gamma[t]);
   }
 }
@@ -234,6 +286,7 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
   params.rep_d = params.rep_r0sq = 0.0;
   extrapolate = 0;
+  half_list = default_half_list();
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   int iarg = 1;
   while (iarg < narg) {
@@ -296,6 +349,12 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       } else
         error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid interface must be continuity or extrapolate gx gy gz, got {}",
                    arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "neigh") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid neigh", error);
+      if (strcmp(arg[iarg + 1], "half") == 0) half_list = 1;
+      else if (strcmp(arg[iarg + 1], "full") == 0) half_list = 0;
+      else error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid neigh must be half or full, got {}", arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "precision") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid precision", error);
       if (strcmp(arg[iarg + 1], "double") == 0) params.precision = phys::PREC_DOUBLE;
@@ -435,6 +494,26 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
 
 void PairSPHLSMFluid::init_style()
 {
+  init_checks();
+  // the pair loop's list; interface extrapolate sums over every neighbour: a full list too
+  neighbor->add_request(this, half_list ? NeighConst::REQ_DEFAULT : NeighConst::REQ_FULL);
+  if (extrapolate && half_list) neighbor->add_request(this, NeighConst::REQ_FULL)->set_id(1);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::init_list(int id, NeighList *ptr)
+{
+  if (id == 0) list = full_list = ptr;    // a full list serves interface extrapolate too
+  else if (id == 1) full_list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   what init_style checks and sets up, both forms
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::init_checks()
+{
   int flag, cols;
   irho = atom->find_custom("rho", flag, cols);
   if (irho < 0 || flag != 1 || cols != 0)
@@ -452,7 +531,6 @@ void PairSPHLSMFluid::init_style()
     rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
                    : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
                                                   : 0.0;
-  neighbor->add_request(this, NeighConst::REQ_FULL);    // gather: see compute_pairs
 }
 
 /* ---------------------------------------------------------------------- */
@@ -519,6 +597,7 @@ void PairSPHLSMFluid::write_restart_settings(FILE *fp)
   fwrite(&params, sizeof(params), 1, fp);
   fwrite(&extrapolate, sizeof(int), 1, fp);
   fwrite(gravity, sizeof(double), 3, fp);
+  fwrite(&half_list, sizeof(int), 1, fp);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -529,10 +608,12 @@ void PairSPHLSMFluid::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &params, sizeof(params), 1, fp, nullptr, error);
     utils::sfread(FLERR, &extrapolate, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, gravity, sizeof(double), 3, fp, nullptr, error);
+    utils::sfread(FLERR, &half_list, sizeof(int), 1, fp, nullptr, error);
   }
   MPI_Bcast(&params, sizeof(params), MPI_CHAR, 0, world);
   MPI_Bcast(&extrapolate, 1, MPI_INT, 0, world);
   MPI_Bcast(gravity, 3, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&half_list, 1, MPI_INT, 0, world);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -585,6 +666,35 @@ void PairSPHLSMFluid::unpack_forward_comm(int n, int first, double *buf)
   for (int i = 0; i < n; i++) rho[first + i] = buf[i];
 }
 
+/* ----------------------------------------------------------------------
+   ghosts' sums of the half list (newton_pair on) to their owners
+------------------------------------------------------------------------- */
+
+int PairSPHLSMFluid::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    buf[m++] = drho[i];
+    for (int d = 0; d < 3; d++) buf[m++] = xsph[i][d];
+    buf[m++] = viscmax[i];
+  }
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const int j = list[k];
+    drho[j] += buf[m++];
+    for (int d = 0; d < 3; d++) xsph[j][d] += buf[m++];
+    viscmax[j] = MAX(viscmax[j], buf[m]);
+    m++;
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void *PairSPHLSMFluid::extract(const char *str, int &dim)
@@ -601,6 +711,6 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 
 double PairSPHLSMFluid::memory_usage()
 {
-  return Pair::memory_usage() + 6.0 * nmax * sizeof(double) +
+  return Pair::memory_usage() + 12.0 * nmax * sizeof(double) +
          phys::SPH_NPACK * nmax * (params.precision == phys::PREC_DOUBLE ? sizeof(double) : sizeof(float));
 }

@@ -28,6 +28,7 @@ class PairSPHLSMFluid : public Pair {
   void settings(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
+  void init_list(int, class NeighList *) override;
   double init_one(int, int) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
@@ -37,6 +38,8 @@ class PairSPHLSMFluid : public Pair {
   void write_data_all(FILE *) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
@@ -69,8 +72,21 @@ class PairSPHLSMFluid : public Pair {
   double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
+  int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form's list is full
+  // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)
+  static int default_half_list()
+  {
+#ifdef SPHLSM_HW_GATHERS
+    return 0;
+#else
+    return 1;
+#endif
+  }
   double gravity[3];             // its gravity vector
   int irho;                      // index of d_rho
+  class NeighList *full_list;    // interface extrapolate's full list (the pair loop's is the half `list`)
+  double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
+  double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
   int nmax;
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
   double *packed;
@@ -82,12 +98,13 @@ class PairSPHLSMFluid : public Pair {
   }
 
   void allocate();
+  void init_checks();
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
   void eos_all(int nall);
   void pack_atom(int i);
   template <class T> void extrapolate_solids();
-  template <class Var, int VIRIAL> void compute_pairs();    // Var: a phys::SPHVariant
+  template <class Var, int VIRIAL, int HALF> void compute_pairs();    // Var: a phys::SPHVariant
 };
 
 }    // namespace LAMMPS_NS

@@ -79,11 +79,10 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
 
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
 {
-  PairSPHLSMFluid::init_style();
-  auto request = neighbor->find_request(this);
+  init_checks();
+  auto request = neighbor->add_request(this, NeighConst::REQ_FULL);    // gather: every particle sums its own neighbours
   request->set_kokkos_host(std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>);
   request->set_kokkos_device(std::is_same_v<DeviceType, LMPDeviceType>);
-  request->enable_full();    // gather: every particle sums its own neighbours
 }
 
 /* ---------------------------------------------------------------------- */
