@@ -79,8 +79,18 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
 
 /* ---------------------------------------------------------------------- */
 
+void PairSPHLSMFluid::check_packed_size(int n)
+{
+  if (n > phys::SPH_NPACK_MAX_ATOMS)
+    error->one(FLERR, "Pair style sphlsm/fluid: {} atoms and ghosts on one rank, at most {}: use more MPI ranks", n,
+               phys::SPH_NPACK_MAX_ATOMS);
+}
+
+/* ---------------------------------------------------------------------- */
+
 void PairSPHLSMFluid::grow_arrays(int n)
 {
+  check_packed_size(n);
   nmax = n;
   memory->destroy(drho);
   memory->destroy(xsph);
@@ -158,7 +168,7 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const long n = nmax;
+  const phys::sph_index_t<T> n = nmax;
   const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
   const int nall = atom->nlocal + atom->nghost;
   if (VIRIAL) memset(&vhalf[0][0], 0, sizeof(double) * 6 * nall);
@@ -237,7 +247,7 @@ void PairSPHLSMFluid::pack_atom(int i)
                                  rmass ? rmass[i] : atom->mass[t], mass_scale[t], fixed_mass[t]);
   const bool single = params.precision != phys::PREC_DOUBLE;
   for (int k = 0; k < phys::SPH_NPACK; k++) {
-    const long at = phys::sph_packed_index(nmax, i, k);
+    const long at = phys::sph_packed_index(long(nmax), i, k);
     if (single) packed_f[at] = float(row[k]);
     else packed[at] = row[k];
   }
@@ -252,7 +262,7 @@ void PairSPHLSMFluid::pack_atom(int i)
 template <class T> void PairSPHLSMFluid::extrapolate_solids()
 {
   const T *const pk = packed_as<T>();
-  const long n = nmax;
+  const phys::sph_index_t<T> n = nmax;
   const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
   double *rho = atom->dvector[irho];
   const int *type = atom->type;

@@ -101,6 +101,7 @@ class PairSPHLSMFluid : public Pair {
   void init_checks();
   std::string type_coeffs(int) const;
   virtual void grow_arrays(int);
+  void check_packed_size(int n);    // the packed arrays' int indices (phys::sph_packed_index)
   void eos_all(int nall);
   void pack_atom(int i);
   template <class T> void extrapolate_solids();

@@ -55,6 +55,7 @@ template <class DeviceType> PairSPHLSMFluidKokkos<DeviceType>::~PairSPHLSMFluidK
 
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(int n)
 {
+  check_packed_size(n);
   nmax = n;
   memoryKK->destroy_kokkos(k_drho, drho);
   memoryKK->destroy_kokkos(k_xsph, xsph);
@@ -203,7 +204,7 @@ template <class DeviceType> KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<De
   d_soundspeed(i) = phys::sph_pack(row, xi, vi, double(dvector(irho_kk, i)), p.role, p.rho0, p.c0, p.gamma,
                                    rmass_flag ? double(rmass(i)) : double(mass(t)), p.mass_scale, p.fixed_mass);
   for (int k = 0; k < phys::SPH_NPACK; k++) {
-    const long at = phys::sph_packed_index(npacked, i, k);
+    const long at = phys::sph_packed_index(long(npacked), i, k);
     if (d_packed_f.extent(0) > 0) d_packed_f(at) = float(row[k]);
     else d_packed(at) = row[k];
   }
@@ -236,7 +237,7 @@ KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_de
   const long nstride = d_neighbors.stride(1);
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();
-  const long np = npacked;
+  const phys::sph_index_t<T> np = npacked;
   const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
   return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, d_numneigh(i), neighbour,
                                         packed_value, rho_old, p.rho0, p.c0, p.gamma);
@@ -266,7 +267,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const long nstride = d_neighbors.stride(1);
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
-  const long np = npacked;
+  const phys::sph_index_t<T> np = npacked;
   const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
   if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE) {
     if constexpr (std::is_same_v<T, float>)

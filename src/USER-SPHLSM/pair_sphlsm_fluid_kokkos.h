@@ -94,7 +94,7 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   // per atom, filled by the EOS pass: what the pair loop reads (phys::sph_pack), in its arithmetic
   Kokkos::View<double *, DeviceType> d_packed;    // phys::sph_packed_index(npacked, j, k)
   Kokkos::View<float *, DeviceType> d_packed_f;
-  long npacked = 0;
+  int npacked = 0;
   template <class T> KOKKOS_INLINE_FUNCTION const T *packed_as() const
   {
     if constexpr (std::is_same_v<T, float>) return d_packed_f.data();

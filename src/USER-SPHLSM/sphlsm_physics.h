@@ -594,10 +594,16 @@ namespace phys {
   enum SPHPacked { PK_X = 0, PK_V = 3, PK_RHO = 6, PK_PRHO2 = 7, PK_CS = 8, PK_MASS = 9, PK_ROLE = 10 };
   constexpr int SPH_NPACK_A = 8, SPH_NPACK_B = 4, SPH_NPACK = SPH_NPACK_A + SPH_NPACK_B;
 
-  /// Where value k of atom j is in a packed array for n atoms.
-  SPHLSM_INLINE long sph_packed_index(long n, int j, int k)
+  /// Where value k of atom j is in a packed array for n atoms, in the index type I of n.  The pair loops
+  /// read floats by int (n at most SPH_NPACK_MAX_ATOMS, checked where the arrays grow) and doubles by long,
+  /// sph_index_t: with 64-bit offsets GCC 14 cannot emulate a float loop's gathers on AVX2 CPUs and leaves
+  /// it scalar (AMD Zen 2, the fluid bench's block: float 6.65 s by long, 3.92 s by int); the double loop is
+  /// faster by long (4.08 s against 4.48 s).
+  constexpr int SPH_NPACK_MAX_ATOMS = 2147483647 / SPH_NPACK;
+  template <class T> using sph_index_t = std::conditional_t<std::is_same_v<T, float>, int, long>;
+  template <class I> SPHLSM_INLINE I sph_packed_index(I n, int j, int k)
   {
-    return k < SPH_NPACK_A ? long(SPH_NPACK_A) * j + k : long(SPH_NPACK_A) * n + long(SPH_NPACK_B) * j + (k - SPH_NPACK_A);
+    return k < SPH_NPACK_A ? I(SPH_NPACK_A) * j + k : I(SPH_NPACK_A) * n + I(SPH_NPACK_B) * j + (k - SPH_NPACK_A);
   }
 
   /// The SPH_NPACK values p of a particle (x, v, density, P/rho^2, sound
