@@ -65,8 +65,8 @@ def test_kokkos_style_without_kokkos_is_an_error(need_kokkos):
 def test_pair_loop_vectorised():
     """Every compiled variant of the fluid pair loop (phys::sph_fluid_row, plain and /kk) is a SIMD loop with
     vector gathers when the plugin is built for an AVX-512 CPU (SPHLSM_NATIVE, the default); on an AVX2 CPU
-    every double and float variant is a SIMD loop (packed square roots; GCC emulates the gathers; the
-    compensated kahan loops of the /kk form are not).  Float once stayed scalar there: sph_packed_index.  A change that
+    every variant is a SIMD loop (packed square roots; GCC emulates the gathers).  The float ones once stayed
+    scalar there (64-bit offsets: sph_packed_index, the /kk form's neighbour stride).  A change that
     stops GCC from vectorising a variant passes every other test and only costs time: a shift of a bit mask
     once made the delta-SPH and repulsion variants scalar (doc/benchmarks.md)."""
     cache = (PLUGIN.parent / "CMakeCache.txt").read_text() if (PLUGIN.parent / "CMakeCache.txt").exists() else ""
@@ -88,8 +88,5 @@ def test_pair_loop_vectorised():
         elif name and ("vgather" in line if avx512 else "vsqrtp" in line):
             gathers[name] += 1
     assert len(gathers) >= 96, len(gathers)    # 48 variants x (with / without the virial), each form
-    if not avx512:    # AVX2: gathers emulated by GCC (packed square roots); the /kk kahan loop stays scalar
-        gathers = {n: g for n, g in gathers.items() if "SPHVariant<float, true" not in n}
-        assert len(gathers) >= 192, len(gathers)
     scalar = [n for n, g in gathers.items() if g == 0]
     assert not scalar, f"{len(scalar)} of {len(gathers)} variants not vectorised, e.g. {scalar[0][:300]}"

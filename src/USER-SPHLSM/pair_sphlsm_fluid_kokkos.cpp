@@ -234,7 +234,7 @@ KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_de
                                                                                      double rho_old) const
 {
   const int *const nb = &d_neighbors(i, 0);
-  const long nstride = d_neighbors.stride(1);
+  const int nstride = d_neighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> np = npacked;
@@ -264,7 +264,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const int i = d_ilist(ii);
   phys::FluidRowSums r = {{0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
   const int *const nb = &d_neighbors(i, 0);    // i's row, whatever the layout (stride 1 on CPUs)
-  const long nstride = d_neighbors.stride(1);
+  const int nstride = d_neighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
   const phys::sph_index_t<T> np = npacked;
