@@ -174,10 +174,10 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
   if (VIRIAL) memset(&vhalf[0][0], 0, sizeof(double) * 6 * nall);
   memset(acc, 0, sizeof(double) * phys::SPH_NACC * nall);
   const long stride = HALF ? neighbor->oneatom + SPHLSM_LANES(T) : 0;    // a row and its COMP padding
-  std::vector<double> stage(phys::SPH_NSTAGE * stride);
+  if (stage.size() < size_t(phys::SPH_NSTAGE * stride)) stage.resize(phys::SPH_NSTAGE * stride);
+  if (near.size() < size_t(stride)) near.resize(stride);
   const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride};
   const T cut2 = T(4) * prm.h * prm.h;
-  std::vector<int> near(HALF ? neighbor->oneatom : 0);
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -223,16 +223,12 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
 }
 
 /* ----------------------------------------------------------------------
-   pressure and sound speed once per atom; sums zeroed
+   pressure and sound speed once per atom (compute_pairs writes the sums)
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::eos_all(int nall)
 {
-  for (int i = 0; i < nall; i++) {
-    pack_atom(i);
-    drho[i] = viscmax[i] = 0.0;
-    xsph[i][0] = xsph[i][1] = xsph[i][2] = 0.0;
-  }
+  for (int i = 0; i < nall; i++) pack_atom(i);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -514,8 +510,8 @@ void PairSPHLSMFluid::init_style()
 
 void PairSPHLSMFluid::init_list(int id, NeighList *ptr)
 {
-  if (id == 0) list = full_list = ptr;    // a full list serves interface extrapolate too
-  else if (id == 1) full_list = ptr;
+  if (id == 0) list = ptr;
+  if ((id == 0 && !half_list) || id == 1) full_list = ptr;    // interface extrapolate's (see init_style)
 }
 
 /* ----------------------------------------------------------------------
@@ -721,6 +717,6 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 
 double PairSPHLSMFluid::memory_usage()
 {
-  return Pair::memory_usage() + 12.0 * nmax * sizeof(double) +
+  return Pair::memory_usage() + (6.0 + 6.0 + phys::SPH_NACC) * nmax * sizeof(double) +
          phys::SPH_NPACK * nmax * (params.precision == phys::PREC_DOUBLE ? sizeof(double) : sizeof(float));
 }

@@ -17,6 +17,7 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -84,9 +85,11 @@ class PairSPHLSMFluid : public Pair {
   }
   double gravity[3];             // its gravity vector
   int irho;                      // index of d_rho
-  class NeighList *full_list;    // interface extrapolate's full list (the pair loop's is the half `list`)
+  class NeighList *full_list;    // interface extrapolate's full list (`list` itself with neigh full)
   double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
   double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
+  std::vector<double> stage;     // neigh half: a row's neighbours' shares (phys::SPHScatter)
+  std::vector<int> near;         // neigh half: a row's neighbours in reach (phys::sph_in_reach)
   int nmax;
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
   double *packed;
