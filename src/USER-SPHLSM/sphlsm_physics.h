@@ -637,6 +637,29 @@ namespace phys {
 #define SPHLSM_LANES(T) int(128 / sizeof(T))
 #endif
 
+/// Lanes a pair loop in T runs at once on CPUs: GCC sizes its vectors by the loop's narrowest type,
+/// the int neighbour index, so one vector of ints (512-bit with AVX-512, see CMakeLists.txt, 256-bit
+/// with AVX, else 128-bit): 8 doubles (two vectors) or 8 floats with AVX2; 1 on a GPU.  A half
+/// list's rows are padded to it.
+#define SPHLSM_MIN_SIZE(T) (sizeof(T) < sizeof(int) ? sizeof(T) : sizeof(int))
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
+#define SPHLSM_VLEN(T) 1
+#elif defined(SPHLSM_HW_GATHERS) && defined(__AVX512F__)
+#define SPHLSM_VLEN(T) int(64 / SPHLSM_MIN_SIZE(T))
+#elif defined(__AVX__)
+#define SPHLSM_VLEN(T) int(32 / SPHLSM_MIN_SIZE(T))
+#else
+#define SPHLSM_VLEN(T) int(16 / SPHLSM_MIN_SIZE(T))
+#endif
+
+  /// How far a half list's row of jnum neighbours is read: jnum rounded up to the SIMD width, so
+  /// that the SIMD loop has no scalar remainder (measured on AMD Zen 2: the remainder of rows of
+  /// about 46 took 10 % of the row's time).
+  template <class T> SPHLSM_INLINE int sph_row_end(int jnum)
+  {
+    return (jnum + SPHLSM_VLEN(T) - 1) / SPHLSM_VLEN(T) * SPHLSM_VLEN(T);
+  }
+
   /// A particle's sums over its neighbours (double, whatever the loop's type).
   struct FluidRowSums {
     double f[3], drho, xsph[3], viscmax;
@@ -650,9 +673,10 @@ namespace phys {
   };
 
   /// The neighbours of i within the support (rsq < cut2, as sph_fluid_row decides) among its jnum
-  /// neighbours neigh(jj), written to near; returns how many.  A row of the pair loop over
+  /// neighbours neigh(jj), written to near; returns how many, m.  A row of the pair loop over
   /// them alone computes what it computes over the whole list (those beyond add zero) without the
-  /// list's skin: about a third of its pairs.
+  /// list's skin: about a third of its pairs.  near[m] to near[sph_row_end<T>(m) - 1] are set to i
+  /// (the padding a half list's row reads and drops): near holds at least jnum + SPHLSM_VLEN(T).
   template <class Neigh, class Packed, class T>
   SPHLSM_INLINE int sph_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2, int *near)
   {
@@ -664,6 +688,7 @@ namespace phys {
       near[m] = j;    // kept when in reach: no branch
       m += (dx * dx + dy * dy + dz * dz < cut2) ? 1 : 0;
     }
+    for (int k = m; k < sph_row_end<T>(m); k++) near[k] = i;
     return m;
   }
 
@@ -711,7 +736,9 @@ namespace phys {
   /// neighbours j = neigh(jj), pk(j, k) their packed values (sph_pack,
   /// sph_packed_index).  Of a full list (scatter an SPHNoScatter): i's sums
   /// only; of a half list (each pair once, Newton's third law), also what
-  /// each pair gives j, added by scatter.add (SPHScatter).  One SIMD loop on
+  /// each pair gives j, added by scatter.add (SPHScatter); a half list's row
+  /// is read up to sph_row_end<T>(jnum), its padding any atom (sph_in_reach
+  /// pads with i), dropped by selects.  One SIMD loop on
   /// CPUs, without branches (a pair out of reach or without SPH contributes
   /// zero by selects).  T = double or float; COMP: Neumaier-compensated sums
   /// of i's terms, kept per lane in SPHLSM_LANES(T) lanes (plain sums use the
@@ -734,9 +761,10 @@ namespace phys {
     const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
     const T cut2 = T(4) * prm.h * prm.h;
 
-    // neighbour jj (valid: jj < jnum; others repeat the last one, loaded for every lane, and add nothing)
+    // neighbour jj (valid: jj < jnum; others add nothing: a half list's padding, read as it is, or in the
+    // compensated loop the last neighbour again, loaded for every lane)
     const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
-      const int j = neigh(valid ? jj : jnum - 1);
+      const int j = neigh((HALF && !COMP) || valid ? jj : jnum - 1);
       const T delx = xi - pk(j, PK_X), dely = yi - pk(j, PK_X + 1), delz = zi - pk(j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
       const T rj = pk(j, PK_ROLE);
@@ -782,9 +810,10 @@ namespace phys {
     if constexpr (!COMP) {
       T s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0, s10 = 0, s11 = 0, s12 = 0;
       T vm = 0;
+      const int jend = HALF ? sph_row_end<T>(jnum) : jnum;
       SPHLSM_SIMD(reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12) reduction(max : vm))
-      for (int jj = 0; jj < jnum; jj++) {
-        const FluidRowTerm<T> t = term(jj, true);
+      for (int jj = 0; jj < jend; jj++) {
+        const FluidRowTerm<T> t = term(jj, !HALF || jj < jnum);
         s0 += t.q[0];
         s1 += t.q[1];
         s2 += t.q[2];

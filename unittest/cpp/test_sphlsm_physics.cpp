@@ -430,7 +430,7 @@ int main()
       constexpr long stride = n + SPHLSM_LANES(float);    // a row and its COMP padding
       double acc[SPH_NACC * n] = {}, vh[6 * n] = {}, stage[SPH_NSTAGE * stride];
       const SPHScatter sc = {acc, vh, stage, stride};
-      int all[n], above[n];
+      int all[n], above[n + SPHLSM_VLEN(float)];
       double err = 0.0, scale[5] = {0, 0, 0, 0, 0}, vfull[6] = {0, 0, 0, 0, 0, 0}, vhalf[6] = {0, 0, 0, 0, 0, 0};
       FluidRowSums full[n];
       for (int i = 0; i < n; i++) {
@@ -438,6 +438,7 @@ int main()
         for (int j = 0; j < n; j++)
           if (j != i) all[m++] = j;
         for (int j = i + 1; j < n; j++) above[k++] = j;
+        for (int jj = k; jj < sph_row_end<typename Var::real>(k); jj++) above[jj] = i;    // the padding a half row reads
         full[i] = sph_fluid_row<Var, 1>(prm_, table_, i, m, [&all](int jj) { return all[jj]; }, P_);
         const FluidRowSums r = sph_fluid_row<Var, 1>(prm_, table_, i, k, [&above](int jj) { return above[jj]; }, P_, sc);
         double *const a = acc + SPH_NACC * i;
