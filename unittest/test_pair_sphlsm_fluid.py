@@ -133,13 +133,17 @@ def walled_full():
     return harness.run("plain", walled_box("full"), atoms=["x", "v", "f", "d_rho"], variables=["p", "dt"]).check()
 
 
+@pytest.mark.parametrize("style", ["plain", "kk"])
 @pytest.mark.parametrize("newton, ranks", [("on", 1), ("off", 1), ("on", 2), ("off", 2)])
-def test_half_and_full_lists_agree(walled_full, newton, ranks):
+def test_half_and_full_lists_agree(walled_full, style, newton, ranks):
     """neigh half (each pair once, the neighbour's share added to it; ghosts' shares go home by reverse
     comm with newton on, are dropped with it off) gives what neigh full gives (every pair from both ends):
     positions, velocities, densities and forces after 3 steps, whose variable time step takes the largest
-    viscous rate per atom, and the virial (pressure), to round-off."""
-    res = harness.run("plain", walled_box("half", newton), atoms=["x", "v", "f", "d_rho"], variables=["p", "dt"],
+    viscous rate per atom, and the virial (pressure), to round-off.  The /kk form on 1 rank runs 2 threads,
+    so 2 blocks of rows with sums of their own."""
+    if style == "kk" and not harness.have_kokkos():
+        pytest.skip("LAMMPS or the plugin was built without KOKKOS")
+    res = harness.run(style, walled_box("half", newton), atoms=["x", "v", "f", "d_rho"], variables=["p", "dt"],
                       ranks=ranks).check()
     assert res.nprocs == ranks
     ref = walled_full

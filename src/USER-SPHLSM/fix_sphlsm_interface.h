@@ -40,7 +40,7 @@ class FixSPHLSMInterface : public Fix {
   double counts[NCOUNT];
   std::vector<int> near;         // per atom: an SPH particle is in reach
   class PairSPHLSMFluid *pair;
-  class NeighList *list;         // full list (plain form; the /kk form reads its pair's full list)
+  class NeighList *list;         // its own full list (both forms: the pair's may be half)
 
   virtual void reassign();
   virtual void count();

@@ -11,6 +11,8 @@
 #include "error.h"
 #include "force.h"
 #include "neigh_list_kokkos.h"
+#include "neigh_request.h"
+#include "neighbor.h"
 #include "pair_sphlsm_fluid_kokkos.h"
 
 #include "sphlsm_physics.h"
@@ -38,6 +40,10 @@ template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::init()
   kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
   if (!kpair)
     error->all(FLERR, "Fix {} needs pair_style sphlsm/fluid/kk on the same device (use -sf kk for both)", style);
+  // a full list of its own, as the plain form (the pair's may be half)
+  auto request = neighbor->add_request(this, NeighConst::REQ_FULL);
+  request->set_kokkos_host(std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>);
+  request->set_kokkos_device(std::is_same_v<DeviceType, LMPDeviceType>);
   const int n = atom->ntypes + 1;
   d_to_sphlsm = Kokkos::View<int *, DeviceType>("sphlsm/interface:to_sphlsm", n);
   d_to_lsm = Kokkos::View<int *, DeviceType>("sphlsm/interface:to_lsm", n);
@@ -61,7 +67,7 @@ template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::reassign(
   auto x = atomKK->k_x.view<DeviceType>();
   auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  auto k_list = static_cast<NeighListKokkos<DeviceType> *>(kpair->list);
+  auto k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   auto d_neighbors = k_list->d_neighbors;
   auto d_ilist = k_list->d_ilist;
   auto d_numneigh = k_list->d_numneigh;
@@ -71,7 +77,7 @@ template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::reassign(
   const int bit = groupbit;
   const int trig = trigger_boundary;
   const double rc2 = cutsq;
-  const int inum = kpair->list->inum;
+  const int inum = list->inum;
   if ((int) d_near.extent(0) < inum) d_near = Kokkos::View<int *, DeviceType>("sphlsm/interface:near", inum);
   auto near_ = d_near;
 

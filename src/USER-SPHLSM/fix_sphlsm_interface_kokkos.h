@@ -23,8 +23,8 @@ namespace LAMMPS_NS {
 template <class DeviceType> class PairSPHLSMFluidKokkos;
 
 /* ----------------------------------------------------------------------
-   The reassignment on the device, from the Kokkos pair's full neighbour
-   list: every owned solid atom looks at its own neighbours (no reverse
+   The reassignment on the device, from a full Kokkos neighbour list of
+   its own: every owned solid atom looks at its own neighbours (no reverse
    comm), the new types of ghosts follow by a device forward comm.
 ------------------------------------------------------------------------- */
 

@@ -73,7 +73,7 @@ class PairSPHLSMFluid : public Pair {
   double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
-  int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form's list is full
+  int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form: half on a host space only
   // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)
   static int default_half_list()
   {

@@ -5,7 +5,9 @@
 
 /* ----------------------------------------------------------------------
    Kokkos form of pair style sphlsm/fluid: the same formulas
-   (sphlsm_physics.h), gathered per particle over a full neighbour list.
+   (sphlsm_physics.h), over a full neighbour list (each particle gathers its
+   own sums) or, on a host execution space, a half list (blocks of rows with
+   sums of their own, added per atom afterwards).
 ------------------------------------------------------------------------- */
 
 #include "pair_sphlsm_fluid_kokkos.h"
@@ -81,9 +83,28 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
 {
   init_checks();
-  auto request = neighbor->add_request(this, NeighConst::REQ_FULL);    // gather: every particle sums its own neighbours
-  request->set_kokkos_host(std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>);
-  request->set_kokkos_device(std::is_same_v<DeviceType, LMPDeviceType>);
+  // neigh half on a host space (blocks of rows, one per thread); on a GPU, and with neigh full, a full list
+  // (every particle sums its own neighbours); interface extrapolate sums over every neighbour: a full list too
+  half_kk = half_list && execution_space != Device;
+  const bool host = std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>;
+  const bool device = std::is_same_v<DeviceType, LMPDeviceType>;
+  auto request = neighbor->add_request(this, half_kk ? NeighConst::REQ_DEFAULT : NeighConst::REQ_FULL);
+  request->set_kokkos_host(host);
+  request->set_kokkos_device(device);
+  if (extrapolate && half_kk) {
+    auto full = neighbor->add_request(this, NeighConst::REQ_FULL);
+    full->set_id(1);
+    full->set_kokkos_host(host);
+    full->set_kokkos_device(device);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_list(int id, NeighList *ptr)
+{
+  if (id == 0) list = ptr;
+  if ((id == 0 && !half_kk) || id == 1) full_list = ptr;    // interface extrapolate's (see init_style)
 }
 
 /* ---------------------------------------------------------------------- */
@@ -144,12 +165,18 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   d_ilist = k_list->d_ilist;
   d_numneigh = k_list->d_numneigh;
   const int inum = list->inum;
+  if (extrapolate) {
+    auto k_full = static_cast<NeighListKokkos<DeviceType> *>(full_list);
+    d_fneighbors = k_full->d_neighbors;
+    d_filist = k_full->d_ilist;
+    d_fnumneigh = k_full->d_numneigh;
+  }
 
   copymode = 1;
   const int nall = atom->nlocal + atom->nghost;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, nall), *this);
   if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidExtrapolate>(0, inum), *this);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidExtrapolate>(0, full_list->inum), *this);
     atomKK->modified(execution_space, DVECTOR_MASK);
     copymode = 0;
     comm->forward_comm(this);
@@ -159,13 +186,39 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidRepackSolid>(0, nall), *this);
   }
   EV_FLOAT ev;
+  if (half_kk) {
+    // the blocks' sums: per block SPH_NACC values (and with the virial 6) for every atom, zeroed as they are added
+    nchunk = typename DeviceType::execution_space().concurrency();
+    inum_kk = inum;
+    chunk_rows = (inum + nchunk - 1) / nchunk;
+    newton_kk = force->newton_pair;
+    nsum = newton_kk ? nall : nlocal;    // whose virial halves count (as the plain form)
+    if (chunk_atoms != nmax) {
+      chunk_atoms = nmax;
+      d_acc = decltype(d_acc)("sphlsm/fluid:acc", long(nchunk) * phys::SPH_NACC * chunk_atoms);
+      d_vhalf = decltype(d_vhalf)();
+    }
+    if (vflag_either && d_vhalf.extent(0) == 0)
+      d_vhalf = decltype(d_vhalf)("sphlsm/fluid:vhalf", long(nchunk) * 6 * chunk_atoms);
+    chunk_stride = neighbor->oneatom + SPHLSM_LANES(float);    // a row and its padding, either arithmetic
+    if ((long) d_near.extent(0) < nchunk * chunk_stride) {
+      d_near = decltype(d_near)("sphlsm/fluid:near", nchunk * chunk_stride);
+      d_stage = decltype(d_stage)("sphlsm/fluid:stage", nchunk * phys::SPH_NSTAGE * chunk_stride);
+    }
+  }
   phys::sph_dispatch(params, [&](auto variant) {
     using Var = decltype(variant);
-    if (evflag)
+    if (half_kk) {
+      if (vflag_either)
+        Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 1>>(0, nchunk), *this);
+      else
+        Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 0>>(0, nchunk), *this);
+    } else if (evflag)
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 1>>(0, inum), *this, ev);
     else
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 0>>(0, inum), *this, ev);
   });
+  if (half_kk) Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidSumChunks>(0, nall), *this, ev);
   copymode = 0;
 
   if (vflag_global)
@@ -177,6 +230,13 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed}) dv->template modify<DeviceType>();
   k_xsph.template modify<DeviceType>();
   atomKK->modified(execution_space, F_MASK);
+  if (half_kk && newton_kk) {    // ghosts' density rates, XSPH sums and viscous rates home (host comm, as plain)
+    for (auto *dv : {&k_drho, &k_viscmax}) dv->sync_host();
+    k_xsph.sync_host();
+    comm->reverse_comm(this);
+    for (auto *dv : {&k_drho, &k_viscmax}) dv->modify_host();
+    k_xsph.modify_host();
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -220,7 +280,7 @@ template <class DeviceType>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidExtrapolate,
                                                                         const int &ii) const
 {
-  const int i = d_ilist(ii);
+  const int i = d_filist(ii);
   const TypeProps &p = d_props(type(i));
   if (p.role != phys::ROLE_SOLID) return;
   const double rho_old = dvector(irho_kk, i);
@@ -233,13 +293,13 @@ template <class T>
 KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_density(int i, const TypeProps &p,
                                                                                      double rho_old) const
 {
-  const int *const nb = &d_neighbors(i, 0);
-  const int nstride = d_neighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
+  const int *const nb = &d_fneighbors(i, 0);
+  const int nstride = d_fneighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> np = npacked;
   const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
-  return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, d_numneigh(i), neighbour,
+  return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, d_fnumneigh(i), neighbour,
                                         packed_value, rho_old, p.rho0, p.c0, p.gamma);
 }
 
@@ -286,6 +346,87 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
       if (vflag_global_on) ev.v[k] += 0.5 * r.virial[k];
       if (vflag_atom_on) d_vatom(i, k) += 0.5 * r.virial[k];
     }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   neigh half: block c of the rows (as the plain style's compute_pairs), its
+   sums, and what its pairs give their neighbours, into block c's own sums
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <class Var, int VIRIAL>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>,
+                                                                        const int &c) const
+{
+  using T = typename Var::real;
+  const phys::FluidParams<T> &prm = params_as<T>();
+  const T *const pk = packed_as<T>();
+  const phys::sph_index_t<T> np = npacked;
+  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  double *const acc = d_acc.data() + long(c) * phys::SPH_NACC * chunk_atoms;
+  double *const vh = VIRIAL ? d_vhalf.data() + long(c) * 6 * chunk_atoms : nullptr;
+  int *const near = d_near.data() + c * chunk_stride;
+  const phys::SPHScatter scatter = {acc, vh, d_stage.data() + c * phys::SPH_NSTAGE * chunk_stride, chunk_stride};
+  const T cut2 = T(4) * prm.h * prm.h;
+  const int nstride = d_neighbors.stride(1);
+  const int end = (c + 1) * chunk_rows < inum_kk ? (c + 1) * chunk_rows : inum_kk;
+  for (int ii = c * chunk_rows; ii < end; ii++) {
+    const int i = d_ilist(ii);
+    if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
+    const int *const nb = &d_neighbors(i, 0);
+    const auto listed = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
+    const int jnum = phys::sph_in_reach(i, int(d_numneigh(i)), listed, packed_value, cut2, near);
+    const phys::FluidRowSums r = phys::sph_fluid_row<Var, VIRIAL>(prm, table_as<T>(), i, jnum,
+                                                                 [near](int jj) { return near[jj]; }, packed_value,
+                                                                 scatter);
+    double *const a = acc + phys::SPH_NACC * i;
+    for (int d = 0; d < 3; d++) {
+      a[d] += r.f[d];
+      a[4 + d] += r.xsph[d];
+    }
+    a[3] += r.drho;
+    a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
+    if (VIRIAL)
+      for (int k = 0; k < 6; k++) vh[6 * i + k] += 0.5 * r.virial[k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   neigh half: atom k's sums over the blocks, in block order (then zeroed)
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidSumChunks, const int &k,
+                                                                        EV_FLOAT &ev) const
+{
+  double s[phys::SPH_NACC] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int c = 0; c < nchunk; c++) {
+    double *const a = d_acc.data() + (long(c) * chunk_atoms + k) * phys::SPH_NACC;
+    for (int q = 0; q < 7; q++) s[q] += a[q];
+    s[7] = a[7] > s[7] ? a[7] : s[7];
+    for (int q = 0; q < phys::SPH_NACC; q++) a[q] = 0.0;
+  }
+  for (int d = 0; d < 3; d++) {
+    f(k, d) += s[d];
+    d_xsph(k, d) = s[4 + d];
+  }
+  d_drho(k) = s[3];
+  d_viscmax(k) = s[7];
+  if (vflag_global_on || vflag_atom_on) {    // as the plain form: with newton_pair off the owned atoms' halves
+    double w[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int c = 0; c < nchunk; c++) {
+      double *const vh = d_vhalf.data() + (long(c) * chunk_atoms + k) * 6;
+      for (int q = 0; q < 6; q++) {
+        w[q] += vh[q];
+        vh[q] = 0.0;
+      }
+    }
+    if (k < nsum)
+      for (int q = 0; q < 6; q++) {
+        if (vflag_global_on) ev.v[q] += w[q];
+        if (vflag_atom_on) d_vatom(k, q) += w[q];
+      }
   }
 }
 

@@ -24,16 +24,23 @@ struct TagSPHLSMFluidEOS {};
 struct TagSPHLSMFluidExtrapolate {};
 struct TagSPHLSMFluidRepackSolid {};
 template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
+template <class Var, int VIRIAL> struct TagSPHLSMFluidForceHalf {};
+struct TagSPHLSMFluidSumChunks {};
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
 
 /* ----------------------------------------------------------------------
-   One pass over a full neighbour list (phys::sph_fluid_row, the plain
-   style's loop): every particle gathers its own force, density rate, XSPH
-   sum and time-step term, so nothing is written with atomics and the result
-   does not depend on thread scheduling (each pair is evaluated from both
-   sides).  The density of ghosts is exchanged
-   on the device before the pass.
+   The plain style's pair loop (phys::sph_fluid_row) in two forms:
+   - a full list (neigh full, and always on a GPU): every particle gathers
+     its own force, density rate, XSPH sum and time-step term, each pair
+     evaluated from both sides, nothing written with atomics;
+   - a half list (neigh half on a host execution space, OpenMP): the rows in
+     as many contiguous blocks as the space has threads, each block summing
+     into sums of its own (what each pair gives both its particles, as the
+     plain form), then the blocks' sums added per atom in block order; the
+     ghosts' sums go home by reverse comm with newton_pair on.
+   Either way the result does not depend on thread scheduling.  The density
+   of ghosts is exchanged on the device before the pass.
 ------------------------------------------------------------------------- */
 
 template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public KokkosBase {
@@ -65,6 +72,10 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   template <class T> KOKKOS_INLINE_FUNCTION double extrapolated_density(int, const TypeProps &, double) const;
   template <class Var, int EVFLAG>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<Var, EVFLAG>, const int &, EV_FLOAT &) const;
+  template <class Var, int VIRIAL>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidSumChunks, const int &, EV_FLOAT &) const;
+  void init_list(int, class NeighList *) override;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 
@@ -88,6 +99,9 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typename AT::t_neighbors_2d d_neighbors;
   typename AT::t_int_1d_randomread d_ilist;
   typename AT::t_int_1d_randomread d_numneigh;
+  typename AT::t_neighbors_2d d_fneighbors;    // the full list interface extrapolate reads (`list` when full)
+  typename AT::t_int_1d_randomread d_filist;
+  typename AT::t_int_1d_randomread d_fnumneigh;
   typename AT::t_int_1d d_sendlist;
   typename AT::t_double_1d_um v_buf;
 
@@ -103,6 +117,25 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   SPHLSM_NS::phys::SPHPairTable<double> pair_table;
   SPHLSM_NS::phys::SPHPairTable<float> pair_table_f;
   SPHLSM_NS::phys::FluidParams<float> params_f;
+  template <class T> KOKKOS_INLINE_FUNCTION const SPHLSM_NS::phys::FluidParams<T> &params_as() const
+  {
+    if constexpr (std::is_same_v<T, float>) return params_f;
+    else return params;
+  }
+  template <class T> KOKKOS_INLINE_FUNCTION const SPHLSM_NS::phys::SPHPairTable<T> &table_as() const
+  {
+    if constexpr (std::is_same_v<T, float>) return pair_table_f;
+    else return pair_table;
+  }
+
+  // neigh half (host): per block of rows its sums (phys::SPHScatter's acc, SPH_NACC per atom), virial
+  // halves (6 per atom), neighbours' shares (stage) and neighbours in reach (near); zeroed as they are added
+  int half_kk = 0;                 // the half-list form runs (init_style)
+  int nchunk = 0, chunk_rows = 0, inum_kk = 0, nsum = 0, newton_kk = 0;
+  long chunk_atoms = 0, chunk_stride = 0;    // atoms a block's sums hold; the stage's row stride
+  Kokkos::View<double *, DeviceType> d_acc, d_vhalf, d_stage;
+  Kokkos::View<int *, DeviceType> d_near;
+  void compute_half();
 
   int nlocal, rmass_flag, first, irho_kk;
   int vflag_global_on, vflag_atom_on;
