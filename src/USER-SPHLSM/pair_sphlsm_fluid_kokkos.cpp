@@ -234,8 +234,12 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     for (auto *dv : {&k_drho, &k_viscmax}) dv->sync_host();
     k_xsph.sync_host();
     comm->reverse_comm(this);
-    for (auto *dv : {&k_drho, &k_viscmax}) dv->modify_host();
+    for (auto *dv : {&k_drho, &k_viscmax}) {
+      dv->modify_host();
+      dv->template sync<DeviceType>();
+    }
     k_xsph.modify_host();
+    k_xsph.template sync<DeviceType>();
   }
 }
 
@@ -347,6 +351,17 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
       if (vflag_atom_on) d_vatom(i, k) += 0.5 * r.virial[k];
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   drho, xsph, viscmax, sound speed per atom, the packed rows, the blocks' sums
+------------------------------------------------------------------------- */
+
+template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::memory_usage()
+{
+  return Pair::memory_usage() + 6.0 * nmax * sizeof(double) + d_packed.size() * sizeof(double) +
+         d_packed_f.size() * sizeof(float) + (d_acc.size() + d_vhalf.size() + d_stage.size()) * sizeof(double) +
+         d_near.size() * sizeof(int);
 }
 
 /* ----------------------------------------------------------------------

@@ -76,6 +76,7 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidSumChunks, const int &, EV_FLOAT &) const;
   void init_list(int, class NeighList *) override;
+  double memory_usage() override;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 
