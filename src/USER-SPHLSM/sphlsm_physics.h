@@ -692,10 +692,19 @@ namespace phys {
     return m;
   }
 
+  /// What a half list's row gave its neighbours, summed for the particle itself: minus its force, and its
+  /// largest viscous rate (a pair's is the same for both ends).
+  struct SPHRowShares {
+    double f[3], vmax;
+  };
+
   /// A half list's row adds nothing to the neighbours (a full list's row: every pair is summed from both ends).
   struct SPHNoScatter {
     template <int XSPH, int VIRIAL, class T> SPHLSM_INLINE void put(int, const FluidRowTerm<T> &) const {}
-    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE void add(int, const Neigh) const {}
+    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE SPHRowShares add(int, const Neigh) const
+    {
+      return {{0.0, 0.0, 0.0}, 0.0};
+    }
   };
 
   /// Where a half list's row adds what a pair gives its neighbour j (plain form: one thread per
@@ -703,8 +712,9 @@ namespace phys {
   /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
   /// pair's virial into vhalf[6j..] (the other half is the row's).  The SIMD loop stores each
   /// neighbour's share in stage (SPH_NSTAGE rows of `stride` >= the row's length: contiguous
-  /// vector stores), then add() adds them one neighbour at a time: a vector loop without
-  /// AVX-512's scatters takes the lanes apart for every value.
+  /// vector stores), then add() adds them one neighbour at a time (a vector loop without
+  /// AVX-512's scatters takes the lanes apart for every value) and returns their sums the row
+  /// itself needs (SPHRowShares): so the SIMD loop keeps 4 sums fewer in registers.
   constexpr int SPH_NSTAGE = 14, SPH_NACC = 8;
   struct SPHScatter {
     double *acc, *vhalf;
@@ -719,16 +729,20 @@ namespace phys {
         for (int q = 7; q < 13; q++) stage[q * stride + jj] = double(u.q[q]);
       stage[13 * stride + jj] = double(u.visc_rate);
     }
-    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE void add(int jnum, const Neigh neigh) const
+    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE SPHRowShares add(int jnum, const Neigh neigh) const
     {
+      SPHRowShares own = {{0.0, 0.0, 0.0}, 0.0};
       for (int jj = 0; jj < jnum; jj++) {
         double *const a = acc + long(SPH_NACC) * neigh(jj);
         for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += stage[q * stride + jj];
+        for (int d = 0; d < 3; d++) own.f[d] -= stage[d * stride + jj];
         const double vr = stage[13 * stride + jj];
         a[7] = vr > a[7] ? vr : a[7];
+        own.vmax = vr > own.vmax ? vr : own.vmax;
         if (VIRIAL)
           for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
       }
+      return own;
     }
   };
 
@@ -814,9 +828,12 @@ namespace phys {
       SPHLSM_SIMD(reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12) reduction(max : vm))
       for (int jj = 0; jj < jend; jj++) {
         const FluidRowTerm<T> t = term(jj, !HALF || jj < jnum);
-        s0 += t.q[0];
-        s1 += t.q[1];
-        s2 += t.q[2];
+        if (!HALF) {    // a half row's force and viscous rate: from what its neighbours took (scatter.add)
+          s0 += t.q[0];
+          s1 += t.q[1];
+          s2 += t.q[2];
+          vm = t.visc_rate > vm ? t.visc_rate : vm;
+        }
         s3 += t.q[3];
         if (XSPH) {
           s4 += t.q[4];
@@ -831,7 +848,6 @@ namespace phys {
           s11 += t.q[11];
           s12 += t.q[12];
         }
-        vm = t.visc_rate > vm ? t.visc_rate : vm;
       }
       const T sum[13] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12};
       for (int q = 0; q < 13; q++) tot[q] = double(sum[q]);
@@ -857,7 +873,13 @@ namespace phys {
         vmax = double(vm[k]) > vmax ? double(vm[k]) : vmax;
       }
     }
-    if constexpr (HALF) scatter.template add<XSPH, VIRIAL>(jnum, neigh);
+    if constexpr (HALF) {
+      const SPHRowShares own = scatter.template add<XSPH, VIRIAL>(jnum, neigh);
+      if (!COMP) {
+        for (int d = 0; d < 3; d++) tot[d] = own.f[d];
+        vmax = own.vmax;
+      }
+    }
     FluidRowSums r;
     for (int d = 0; d < 3; d++) {
       r.f[d] = tot[d];
