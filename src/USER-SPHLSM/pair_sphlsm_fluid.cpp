@@ -192,15 +192,7 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
                                            scatter);
     } else
       r = phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, numneigh[i], listed, packed_value);
-    double *const a = acc + phys::SPH_NACC * i;
-    for (int d = 0; d < 3; d++) {
-      a[d] += r.f[d];
-      a[4 + d] += r.xsph[d];
-    }
-    a[3] += r.drho;
-    a[7] = MAX(a[7], r.viscmax);
-    if (VIRIAL)
-      for (int k = 0; k < 6; k++) vhalf[i][k] += 0.5 * r.virial[k];
+    scatter.add_own<VIRIAL>(i, r);
   }
   for (int k = 0; k < nall; k++) {
     const double *const a = acc + phys::SPH_NACC * k;

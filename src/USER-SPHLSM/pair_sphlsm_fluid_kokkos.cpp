@@ -333,12 +333,8 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
   const phys::sph_index_t<T> np = npacked;
   const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
-  if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE) {
-    if constexpr (std::is_same_v<T, float>)
-      r = phys::sph_fluid_row<Var, EVFLAG>(params_f, pair_table_f, i, d_numneigh(i), neighbour, packed_value);
-    else
-      r = phys::sph_fluid_row<Var, EVFLAG>(params, pair_table, i, d_numneigh(i), neighbour, packed_value);
-  }
+  if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
+    r = phys::sph_fluid_row<Var, EVFLAG>(params_as<T>(), table_as<T>(), i, d_numneigh(i), neighbour, packed_value);
   for (int d = 0; d < 3; d++) {
     f(i, d) += r.f[d];
     d_xsph(i, d) = r.xsph[d];
@@ -395,15 +391,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
     const phys::FluidRowSums r = phys::sph_fluid_row<Var, VIRIAL>(prm, table_as<T>(), i, jnum,
                                                                  [near](int jj) { return near[jj]; }, packed_value,
                                                                  scatter);
-    double *const a = acc + phys::SPH_NACC * i;
-    for (int d = 0; d < 3; d++) {
-      a[d] += r.f[d];
-      a[4 + d] += r.xsph[d];
-    }
-    a[3] += r.drho;
-    a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
-    if (VIRIAL)
-      for (int k = 0; k < 6; k++) vh[6 * i + k] += 0.5 * r.virial[k];
+    scatter.template add_own<VIRIAL>(i, r);
   }
 }
 

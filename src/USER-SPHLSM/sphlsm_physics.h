@@ -698,19 +698,14 @@ namespace phys {
     double f[3], vmax;
   };
 
-  /// A half list's row adds nothing to the neighbours (a full list's row: every pair is summed from both ends).
-  struct SPHNoScatter {
-    template <int XSPH, int VIRIAL, class T> SPHLSM_INLINE void put(int, const FluidRowTerm<T> &) const {}
-    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE SPHRowShares add(int, const Neigh) const
-    {
-      return {{0.0, 0.0, 0.0}, 0.0};
-    }
-  };
+  /// sph_fluid_row's scatter of a full list's row: nothing goes to the neighbours (every pair is summed from
+  /// both ends).
+  struct SPHNoScatter {};
 
   /// Where a half list's row adds what a pair gives its neighbour j (plain form: one thread per
   /// rank, so no two writers): acc[SPH_NACC j + q], q = 0-2 the force, 3 the density rate, 4-6 the
   /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
-  /// pair's virial into vhalf[6j..] (the other half is the row's).  The SIMD loop stores each
+  /// pair's virial into vhalf[6j..] (the other half is the row's, add_own).  The SIMD loop stores each
   /// neighbour's share in stage (SPH_NSTAGE rows of `stride` >= the row's length: contiguous
   /// vector stores), then add() adds them one neighbour at a time (a vector loop without
   /// AVX-512's scatters takes the lanes apart for every value) and returns their sums the row
@@ -743,6 +738,19 @@ namespace phys {
           for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
       }
       return own;
+    }
+    /// Row i's own sums (sph_fluid_row's result) into acc[SPH_NACC i..], half its virial into vhalf[6i..].
+    template <int VIRIAL> SPHLSM_INLINE void add_own(int i, const FluidRowSums &r) const
+    {
+      double *const a = acc + long(SPH_NACC) * i;
+      for (int d = 0; d < 3; d++) {
+        a[d] += r.f[d];
+        a[4 + d] += r.xsph[d];
+      }
+      a[3] += r.drho;
+      a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
+      if (VIRIAL)
+        for (int k = 0; k < 6; k++) vhalf[6 * long(i) + k] += 0.5 * r.virial[k];
     }
   };
 

@@ -441,17 +441,8 @@ int main()
         for (int jj = k; jj < sph_row_end<typename Var::real>(k); jj++) above[jj] = i;    // the padding a half row reads
         full[i] = sph_fluid_row<Var, 1>(prm_, table_, i, m, [&all](int jj) { return all[jj]; }, P_);
         const FluidRowSums r = sph_fluid_row<Var, 1>(prm_, table_, i, k, [&above](int jj) { return above[jj]; }, P_, sc);
-        double *const a = acc + SPH_NACC * i;
-        for (int d = 0; d < 3; d++) {
-          a[d] += r.f[d];
-          a[4 + d] += r.xsph[d];
-        }
-        a[3] += r.drho;
-        a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
-        for (int q = 0; q < 6; q++) {
-          vh[6 * i + q] += 0.5 * r.virial[q];
-          vfull[q] += 0.5 * full[i].virial[q];
-        }
+        sc.add_own<1>(i, r);
+        for (int q = 0; q < 6; q++) vfull[q] += 0.5 * full[i].virial[q];
       }
       for (int i = 0; i < n; i++) {
         for (int d = 0; d < 3; d++) {
