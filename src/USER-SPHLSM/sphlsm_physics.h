@@ -26,6 +26,13 @@
 #include <cmath>
 #include <type_traits>
 
+/// SPHLSM_AVX_ADD: a half list's shares are added to the neighbours' sums by AVX vector code
+/// (SPHScatter::add) on CPUs with AVX; elsewhere (and in GPU code) by the scalar loop.
+#if defined(__AVX__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__) && !defined(__SYCL_DEVICE_ONLY__)
+#define SPHLSM_AVX_ADD 1
+#include <immintrin.h>
+#endif
+
 /// SPHLSM_SIMD(clauses): `#pragma omp simd clauses` before a pair loop on CPUs
 /// (the loops are branch-free for it; -fopenmp-simd enables it); nothing in
 /// GPU code, where one thread takes one particle.
@@ -324,8 +331,9 @@ namespace phys {
     // no branches, only selects: zero beyond q = 2 by clamping, so SIMD loops vectorise
     if (KERNEL == KERNEL_WENDLAND) {
       const T u0 = T(1) - T(0.5) * q, u = u0 > T(0) ? u0 : T(0), u3 = u * u * u;
-      // dW/dr = -5 a q u^3 / h, so (dW/dr)/r = -5 a u^3 / h^2
-      return {a * u3 * u * (T(2) * q + T(1)), T(-5) * a * u3 * hinv * hinv};
+      // dW/dr = -5 a q u^3 / h, so (dW/dr)/r = -5 a u^3 / h^2 (the constant factors grouped: computed once
+      // in a pair loop, where a and h are the same for every pair)
+      return {u3 * u * (T(2) * a * q + a), u3 * (T(-5) * a * hinv * hinv)};
     }
     const T u0 = T(2) - q, u = u0 > T(0) ? u0 : T(0);
     const T w_in = a * (T(1) - T(1.5) * q * q + T(0.75) * q * q * q), fac_in = a * (T(-3) + T(2.25) * q) * hinv * hinv;
@@ -548,10 +556,11 @@ namespace phys {
     const T inv_both = T(1) / (r2e * rhosum);    // one division for 1/(r^2 + eta^2) and 1/(rho_a + rho_b)
     const T inv_r2 = inv_both * rhosum;
     const T inv_rhosum = inv_both * r2e;
-    const T mm = a.mass * b.mass;
+    // factors of a first: in a pair loop, where a is the row's particle, computed once a row
+    const T mm_neg = (-a.mass) * b.mass, mm = a.mass * b.mass;
     FluidPairOut<T> out;
     // pressure (and artificial viscosity) act along grad W
-    T coef = -mm * (a.prho2 + b.prho2);
+    T coef = mm_neg * (a.prho2 + b.prho2);
     const T mu = prm.h * vr * inv_r2;
     // optional terms: computed, then multiplied by 1 or 0 (a select would let the compiler load their
     // operands under a mask, which stops SIMD loops from vectorising)
@@ -561,8 +570,8 @@ namespace phys {
     out.fx = cdel * delx;
     out.fy = cdel * dely;
     out.fz = cdel * delz;
-    if (VISC == VISC_LAMINAR) {
-      const T lam = mm * T(4) * prm.nu0 * rdw * inv_rhosum * inv_r2;
+    if (VISC == VISC_LAMINAR) {    // 1/((rho_a + rho_b)(r^2 + eta^2)) is inv_both
+      const T lam = mm_neg * (rdw * inv_both) * (T(-4) * prm.nu0);
       out.fx += lam * dvx;
       out.fy += lam * dvy;
       out.fz += lam * dvz;
@@ -577,8 +586,9 @@ namespace phys {
       out.drho_b -= on * d * a.mass / a.rho;
     }
     if (XSPH) {
-      out.xw_a = T(2) * b.mass * k.w * inv_rhosum;
-      out.xw_b = T(2) * a.mass * k.w * inv_rhosum;
+      const T w2 = T(2) * k.w * inv_rhosum;
+      out.xw_a = b.mass * w2;
+      out.xw_b = a.mass * w2;
     } else
       out.xw_a = out.xw_b = T(0);
     out.visc_rate = fabs(mu);
@@ -610,7 +620,7 @@ namespace phys {
   /// speed, SPH mass, role) from its state and its type's coefficients
   /// (rho0, c0, gamma; mass m, scaled as sph_mass does); returns the sound
   /// speed.  A particle without SPH (role ROLE_NONE) gets zeros, and the
-  /// density 1: the pair loop drops it by selects, but must not divide by 0.
+  /// density 1: the pair loop drops it (its kernel taken beyond the support), but must not divide by 0.
   template <class T>
   SPHLSM_INLINE double sph_pack(T *p, const double x[3], const double v[3], double rho, int role, double rho0,
                                 double c0, double gamma, double m, double mass_scale, double fixed_mass)
@@ -707,9 +717,12 @@ namespace phys {
   /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
   /// pair's virial into vhalf[6j..] (the other half is the row's, add_own).  The SIMD loop stores each
   /// neighbour's share in stage (SPH_NSTAGE rows of `stride` >= the row's length: contiguous
-  /// vector stores), then add() adds them one neighbour at a time (a vector loop without
-  /// AVX-512's scatters takes the lanes apart for every value) and returns their sums the row
-  /// itself needs (SPHRowShares): so the SIMD loop keeps 4 sums fewer in registers.
+  /// vector stores), then add() adds them one neighbour at a time and returns their sums the row
+  /// itself needs (SPHRowShares): so the SIMD loop keeps 4 sums fewer in registers.  With AVX,
+  /// add() takes four neighbours at a time (add4): their shares out of the stage's rows by 4 x 4
+  /// transposes, into each neighbour's cache line by two vector adds (the viscous rate by a max):
+  /// two stores a neighbour instead of eight.  Each neighbour's sums take the same additions in the
+  /// same order either way; the row's own force is summed in four partial sums.
   constexpr int SPH_NSTAGE = 14, SPH_NACC = 8;
   struct SPHScatter {
     double *acc, *vhalf;
@@ -727,18 +740,71 @@ namespace phys {
     template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE SPHRowShares add(int jnum, const Neigh neigh) const
     {
       SPHRowShares own = {{0.0, 0.0, 0.0}, 0.0};
-      for (int jj = 0; jj < jnum; jj++) {
+      int jj = 0;
+#ifdef SPHLSM_AVX_ADD
+      jj = add4<XSPH>(jnum, neigh, own);
+#endif
+      for (; jj < jnum; jj++) {
         double *const a = acc + long(SPH_NACC) * neigh(jj);
         for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += stage[q * stride + jj];
         for (int d = 0; d < 3; d++) own.f[d] -= stage[d * stride + jj];
         const double vr = stage[13 * stride + jj];
         a[7] = vr > a[7] ? vr : a[7];
         own.vmax = vr > own.vmax ? vr : own.vmax;
-        if (VIRIAL)
-          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
       }
+      if (VIRIAL)
+        for (jj = 0; jj < jnum; jj++)
+          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
       return own;
     }
+#ifdef SPHLSM_AVX_ADD
+    /// add()'s neighbours 0 to 4 floor(jnum/4) - 1, four at a time; returns where it stopped.
+    template <int XSPH, class Neigh> SPHLSM_INLINE int add4(int jnum, const Neigh neigh, SPHRowShares &own) const
+    {
+      const __m256d zero = _mm256_setzero_pd();
+      __m256d fx = zero, fy = zero, fz = zero, vm = zero;
+      // rows r0-r3 (one value of four neighbours each) to columns c[k] (four values of neighbour k)
+      const auto transpose = [](__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d c[4]) {
+        const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+        const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+        c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+        c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+        c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+        c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+      };
+      int jj = 0;
+      for (; jj + 4 <= jnum; jj += 4) {
+        const double *const s = stage + jj;
+        const __m256d r0 = _mm256_loadu_pd(s), r1 = _mm256_loadu_pd(s + stride), r2 = _mm256_loadu_pd(s + 2 * stride);
+        const __m256d r3 = _mm256_loadu_pd(s + 3 * stride), r7 = _mm256_loadu_pd(s + 13 * stride);
+        const __m256d r4 = XSPH ? _mm256_loadu_pd(s + 4 * stride) : zero;    // not staged without XSPH
+        const __m256d r5 = XSPH ? _mm256_loadu_pd(s + 5 * stride) : zero;
+        const __m256d r6 = XSPH ? _mm256_loadu_pd(s + 6 * stride) : zero;
+        fx = _mm256_add_pd(fx, r0);
+        fy = _mm256_add_pd(fy, r1);
+        fz = _mm256_add_pd(fz, r2);
+        vm = _mm256_max_pd(vm, r7);
+        __m256d lo[4], hi[4];    // per neighbour: force and density rate; XSPH sum and viscous rate
+        transpose(r0, r1, r2, r3, lo);
+        transpose(r4, r5, r6, r7, hi);
+        for (int k = 0; k < 4; k++) {
+          double *const a = acc + long(SPH_NACC) * neigh(jj + k);
+          _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), lo[k]));
+          const __m256d h = _mm256_loadu_pd(a + 4);
+          _mm256_storeu_pd(a + 4, _mm256_blend_pd(_mm256_add_pd(h, hi[k]), _mm256_max_pd(hi[k], h), 0x8));
+        }
+      }
+      double v[4];
+      const __m256d sums[3] = {fx, fy, fz};
+      for (int d = 0; d < 3; d++) {
+        _mm256_storeu_pd(v, sums[d]);
+        own.f[d] = -((v[0] + v[1]) + (v[2] + v[3]));
+      }
+      _mm256_storeu_pd(v, vm);
+      for (int k = 0; k < 4; k++) own.vmax = v[k] > own.vmax ? v[k] : own.vmax;
+      return jj;
+    }
+#endif
     /// Row i's own sums (sph_fluid_row's result) into acc[SPH_NACC i..], half its virial into vhalf[6i..].
     template <int VIRIAL> SPHLSM_INLINE void add_own(int i, const FluidRowSums &r) const
     {
@@ -760,9 +826,9 @@ namespace phys {
   /// only; of a half list (each pair once, Newton's third law), also what
   /// each pair gives j, added by scatter.add (SPHScatter); a half list's row
   /// is read up to sph_row_end<T>(jnum), its padding any atom (sph_in_reach
-  /// pads with i), dropped by selects.  One SIMD loop on
+  /// pads with i), dropped as below.  One SIMD loop on
   /// CPUs, without branches (a pair out of reach or without SPH contributes
-  /// zero by selects).  T = double or float; COMP: Neumaier-compensated sums
+  /// zero: its kernel is taken beyond the support).  T = double or float; COMP: Neumaier-compensated sums
   /// of i's terms, kept per lane in SPHLSM_LANES(T) lanes (plain sums use the
   /// loop's reduction clause; j's terms are added in double).  Returned in
   /// double.  Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
@@ -793,18 +859,22 @@ namespace phys {
       const bool in = valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
       const FluidParticle<T> b = {pk(j, PK_RHO), pk(j, PK_PRHO2), pk(j, PK_CS), pk(j, PK_MASS),
                                   pk(j, PK_V), pk(j, PK_V + 1), pk(j, PK_V + 2)};
+      // a pair that is not `in` is taken at twice the support radius, where both kernels and their
+      // gradients are 0 (clamped) and so is the repulsion (its range is at most the support): all it gives
+      // is 0 times finite values, without a select per term (only the viscous rate takes one)
       const auto out = sph_fluid_pair<T, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          prm, a, b, delx, dely, delz, in ? rsq : cut2, sph_role_pick(diffuses, rj) > T(0.5),
+          prm, a, b, delx, dely, delz, in ? rsq : T(4) * cut2, sph_role_pick(diffuses, rj) > T(0.5),
           sph_role_pick(repels, rj) > T(0.5));
       FluidRowTerm<T> t;
-      t.q[0] = in ? out.fx : T(0);
-      t.q[1] = in ? out.fy : T(0);
-      t.q[2] = in ? out.fz : T(0);
-      t.q[3] = in ? out.drho_a : T(0);
-      const T xw = (XSPH && in) ? out.xw_a : T(0);
-      t.q[4] = xw * (b.vx - a.vx);
-      t.q[5] = xw * (b.vy - a.vy);
-      t.q[6] = xw * (b.vz - a.vz);
+      t.q[0] = out.fx;
+      t.q[1] = out.fy;
+      t.q[2] = out.fz;
+      t.q[3] = out.drho_a;
+      const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
+      const T nxw = XSPH ? -out.xw_a : T(0);
+      t.q[4] = nxw * dvx;
+      t.q[5] = nxw * dvy;
+      t.q[6] = nxw * dvz;
       t.q[7] = delx * t.q[0];
       t.q[8] = dely * t.q[1];
       t.q[9] = delz * t.q[2];
@@ -815,11 +885,11 @@ namespace phys {
       if constexpr (HALF) {    // j's share: the opposite force, its density rate and XSPH sum, the same virial
         FluidRowTerm<T> u;
         for (int d = 0; d < 3; d++) u.q[d] = -t.q[d];
-        u.q[3] = in ? out.drho_b : T(0);
-        const T xwb = (XSPH && in) ? out.xw_b : T(0);
-        u.q[4] = xwb * (a.vx - b.vx);
-        u.q[5] = xwb * (a.vy - b.vy);
-        u.q[6] = xwb * (a.vz - b.vz);
+        u.q[3] = out.drho_b;
+        const T xwb = XSPH ? out.xw_b : T(0);
+        u.q[4] = xwb * dvx;
+        u.q[5] = xwb * dvy;
+        u.q[6] = xwb * dvz;
         for (int k = 7; k < 13; k++) u.q[k] = t.q[k];
         u.visc_rate = t.visc_rate;
         scatter.template put<XSPH, VIRIAL>(jj, u);    // padding lanes (COMP) write past the row: never added
