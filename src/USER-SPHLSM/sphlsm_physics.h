@@ -834,9 +834,12 @@ namespace phys {
   /// double.  Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
   template <class Var, int VIRIAL, class Neigh, class Packed, class Scatter = SPHNoScatter,
             class T = typename Var::real>
-  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm, const SPHPairTable<T> &table, int i, int jnum,
+  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm_in, const SPHPairTable<T> &table, int i, int jnum,
                                            const Neigh neigh, const Packed pk, const Scatter scatter = Scatter())
   {
+    // the parameters by value: the loop's stores (of doubles) might alias a reference's fields, so that the
+    // compiler would load them, and recompute their products, for every vector of pairs
+    const FluidParams<T> prm = prm_in;
     constexpr bool HALF = !std::is_same_v<Scatter, SPHNoScatter>;
     constexpr bool COMP = Var::comp;
     constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
