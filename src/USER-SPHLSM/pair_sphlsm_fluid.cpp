@@ -169,11 +169,14 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const phys::sph_index_t<T> n = nmax;
-  const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
+  const phys::SPHPackedView<T> packed_value = {pk, n};
   const int nall = atom->nlocal + atom->nghost;
   if (VIRIAL) memset(&vhalf[0][0], 0, sizeof(double) * 6 * nall);
   memset(acc, 0, sizeof(double) * phys::SPH_NACC * nall);
-  const long stride = HALF ? neighbor->oneatom + SPHLSM_LANES(T) : 0;    // a row and its COMP padding
+  int longest = 0;    // the stage holds the longest row and its COMP padding
+  if (HALF)
+    for (int ii = 0; ii < inum; ii++) longest = numneigh[ilist[ii]] > longest ? numneigh[ilist[ii]] : longest;
+  const long stride = HALF ? phys::sph_stage_stride(longest + SPHLSM_LANES(T)) : 0;
   if (stage.size() < size_t(phys::SPH_NSTAGE * stride)) stage.resize(phys::SPH_NSTAGE * stride);
   if (near.size() < size_t(stride)) near.resize(stride);
   const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride};
@@ -251,7 +254,7 @@ template <class T> void PairSPHLSMFluid::extrapolate_solids()
 {
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> n = nmax;
-  const auto packed_value = [pk, n](int j, int k) { return pk[phys::sph_packed_index(n, j, k)]; };
+  const phys::SPHPackedView<T> packed_value = {pk, n};
   double *rho = atom->dvector[irho];
   const int *type = atom->type;
   for (int ii = 0; ii < full_list->inum; ii++) {

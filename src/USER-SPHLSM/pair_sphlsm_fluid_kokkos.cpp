@@ -200,7 +200,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     }
     if (vflag_either && d_vhalf.extent(0) == 0)
       d_vhalf = decltype(d_vhalf)("sphlsm/fluid:vhalf", long(nchunk) * 6 * chunk_atoms);
-    chunk_stride = neighbor->oneatom + SPHLSM_LANES(float);    // a row and its padding, either arithmetic
+    // the longest row the list can hold and its padding, either arithmetic
+    chunk_stride = phys::sph_stage_stride(d_neighbors.extent(1) + SPHLSM_LANES(float));
     if ((long) d_near.extent(0) < nchunk * chunk_stride) {
       d_near = decltype(d_near)("sphlsm/fluid:near", nchunk * chunk_stride);
       d_stage = decltype(d_stage)("sphlsm/fluid:stage", nchunk * phys::SPH_NSTAGE * chunk_stride);
@@ -302,7 +303,7 @@ KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_de
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> np = npacked;
-  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  const phys::SPHPackedView<T> packed_value = {pk, np};
   return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, d_fnumneigh(i), neighbour,
                                         packed_value, rho_old, p.rho0, p.c0, p.gamma);
 }
@@ -332,7 +333,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
   const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
   const phys::sph_index_t<T> np = npacked;
-  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  const phys::SPHPackedView<T> packed_value = {pk, np};
   if (int(packed_value(i, phys::PK_ROLE)) != phys::ROLE_NONE)
     r = phys::sph_fluid_row<Var, EVFLAG>(params_as<T>(), table_as<T>(), i, d_numneigh(i), neighbour, packed_value);
   for (int d = 0; d < 3; d++) {
@@ -374,7 +375,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const phys::FluidParams<T> &prm = params_as<T>();
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> np = npacked;
-  const auto packed_value = [pk, np](int j, int k) { return pk[phys::sph_packed_index(np, j, k)]; };
+  const phys::SPHPackedView<T> packed_value = {pk, np};
   double *const acc = d_acc.data() + long(c) * phys::SPH_NACC * chunk_atoms;
   double *const vh = VIRIAL ? d_vhalf.data() + long(c) * 6 * chunk_atoms : nullptr;
   int *const near = d_near.data() + c * chunk_stride;

@@ -26,8 +26,10 @@
 #include <cmath>
 #include <type_traits>
 
-/// SPHLSM_AVX_ADD: a half list's shares are added to the neighbours' sums by AVX vector code
-/// (SPHScatter::add) on CPUs with AVX; elsewhere (and in GPU code) by the scalar loop.
+/// SPHLSM_AVX_ADD: on CPUs with AVX a half list's row of doubles picks its neighbours in reach
+/// (sph_in_reach), stages their values (SPHScatter::load4) and adds their shares to their sums
+/// (SPHScatter::add) by AVX vector code, four neighbours at a time; elsewhere (and in GPU code) scalar
+/// loops do it, and the SIMD loop reads the neighbours' values from the packed array.
 #if defined(__AVX__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__) && !defined(__SYCL_DEVICE_ONLY__)
 #define SPHLSM_AVX_ADD 1
 #include <immintrin.h>
@@ -616,6 +618,14 @@ namespace phys {
     return k < SPH_NPACK_A ? I(SPH_NPACK_A) * j + k : I(SPH_NPACK_A) * n + I(SPH_NPACK_B) * j + (k - SPH_NPACK_A);
   }
 
+  /// A packed array of atoms (sph_pack, sph_packed_index) as the pair loops read it: pk(j, k), value k of
+  /// atom j, by reference (SPHScatter::load4 takes the address of an atom's block).  n: the array's atoms.
+  template <class T> struct SPHPackedView {
+    const T *p;
+    sph_index_t<T> n;
+    SPHLSM_INLINE const T &operator()(int j, int k) const { return p[sph_packed_index(n, j, k)]; }
+  };
+
   /// The SPH_NPACK values p of a particle (x, v, density, P/rho^2, sound
   /// speed, SPH mass, role) from its state and its type's coefficients
   /// (rho0, c0, gamma; mass m, scaled as sph_mass does); returns the sound
@@ -682,17 +692,75 @@ namespace phys {
     T visc_rate;
   };
 
+#ifdef SPHLSM_AVX_ADD
+  /// For each mask of four lanes, the byte shuffle that moves the set lanes' ints to the front, in order.
+  struct SPHCompactLUT {
+    alignas(16) unsigned char b[16][16];
+  };
+  constexpr SPHCompactLUT sph_compact_lut()
+  {
+    SPHCompactLUT t{};
+    for (int mask = 0; mask < 16; mask++) {
+      int o = 0;
+      for (int k = 0; k < 4; k++)
+        if ((mask >> k) & 1) {
+          for (int c = 0; c < 4; c++) t.b[mask][4 * o + c] = (unsigned char) (4 * k + c);
+          o++;
+        }
+      for (; o < 4; o++)
+        for (int c = 0; c < 4; c++) t.b[mask][4 * o + c] = 0x80;    // zero
+    }
+    return t;
+  }
+  inline constexpr SPHCompactLUT SPH_COMPACT_LUT = sph_compact_lut();
+  /// A 4 x 4 block of doubles transposed: r_k lane l to c[l] lane k (rows of four neighbours' values to
+  /// each neighbour's four values, or back).
+  inline void sph_transpose4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d c[4])
+  {
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+    c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+    c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+    c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+  }
+#endif
+
   /// The neighbours of i within the support (rsq < cut2, as sph_fluid_row decides) among its jnum
   /// neighbours neigh(jj), written to near; returns how many, m.  A row of the pair loop over
   /// them alone computes what it computes over the whole list (those beyond add zero) without the
   /// list's skin: about a third of its pairs.  near[m] to near[sph_row_end<T>(m) - 1] are set to i
   /// (the padding a half list's row reads and drops): near holds at least jnum + SPHLSM_VLEN(T).
+  /// With AVX, doubles take four neighbours at a time: their positions by one vector load each, the four
+  /// squared distances by a 4 x 4 transpose, the indices of those in reach moved to the front of a vector
+  /// by a byte shuffle (SPH_COMPACT_LUT) and stored at near + m.
   template <class Neigh, class Packed, class T>
   SPHLSM_INLINE int sph_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2, int *near)
   {
     const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
-    int m = 0;
-    for (int jj = 0; jj < jnum; jj++) {
+    int m = 0, jj = 0;
+#ifdef SPHLSM_AVX_ADD
+    if constexpr (std::is_same_v<T, double>) {
+      const __m256d ri = _mm256_loadu_pd(&pk(i, PK_X)), c2 = _mm256_set1_pd(cut2);
+      for (; jj + 4 <= jnum; jj += 4) {
+        const int j0 = neigh(jj), j1 = neigh(jj + 1), j2 = neigh(jj + 2), j3 = neigh(jj + 3);
+        const __m256d d0 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j0, PK_X)));    // dx, dy, dz, (v)
+        const __m256d d1 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j1, PK_X)));
+        const __m256d d2 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j2, PK_X)));
+        const __m256d d3 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j3, PK_X)));
+        __m256d c[4];
+        sph_transpose4(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1), _mm256_mul_pd(d2, d2), _mm256_mul_pd(d3, d3),
+                       c);
+        const __m256d rsq = _mm256_add_pd(_mm256_add_pd(c[0], c[1]), c[2]);
+        const int mask = _mm256_movemask_pd(_mm256_cmp_pd(rsq, c2, _CMP_LT_OQ));
+        const __m128i idx = _mm_set_epi32(j3, j2, j1, j0);
+        const __m128i lut = _mm_load_si128(reinterpret_cast<const __m128i *>(SPH_COMPACT_LUT.b[mask]));
+        _mm_storeu_si128(reinterpret_cast<__m128i *>(near + m), _mm_shuffle_epi8(idx, lut));
+        m += __builtin_popcount(unsigned(mask));
+      }
+    }
+#endif
+    for (; jj < jnum; jj++) {
       const int j = neigh(jj);
       const T dx = xi - pk(j, PK_X), dy = yi - pk(j, PK_X + 1), dz = zi - pk(j, PK_X + 2);
       near[m] = j;    // kept when in reach: no branch
@@ -723,7 +791,17 @@ namespace phys {
   /// transposes, into each neighbour's cache line by two vector adds (the viscous rate by a max):
   /// two stores a neighbour instead of eight.  Each neighbour's sums take the same additions in the
   /// same order either way; the row's own force is summed in four partial sums.
-  constexpr int SPH_NSTAGE = 14, SPH_NACC = 8;
+  ///
+  /// With AVX the stage has SPH_NSTAGE_IN rows more, after the SPH_NSTAGE_OUT rows of the shares: the values
+  /// a row of doubles reads of its neighbours (row SPH_NSTAGE_OUT + k holds packed value k, PK_X to PK_ROLE),
+  /// copied there by load4 before the SIMD loop, so that the loop reads them by contiguous vector loads
+  /// instead of one scalar load per value and lane (GCC's gathers on AVX2).
+  constexpr int SPH_NSTAGE_OUT = 14, SPH_NSTAGE_IN = PK_ROLE + 1, SPH_NSTAGE = SPH_NSTAGE_OUT + SPH_NSTAGE_IN;
+  constexpr int SPH_NACC = 8;
+  /// The stage's row stride (doubles) for rows of up to n values: an odd number of 64-byte lines, so that no
+  /// two rows start at the same offset modulo 4 KiB (a load from one row would wait for stores to another
+  /// that match it in the address bits below 4 KiB).
+  SPHLSM_INLINE long sph_stage_stride(long n) { return ((n + 7) / 8 | 1) * 8; }
   struct SPHScatter {
     double *acc, *vhalf;
     double *stage;
@@ -758,20 +836,37 @@ namespace phys {
       return own;
     }
 #ifdef SPHLSM_AVX_ADD
+    /// The packed values (PK_X to PK_ROLE) of neighbours 0 to jend - 1 (jend a multiple of 4) into the
+    /// stage's input rows, four neighbours at a time: each neighbour's first block (one cache line, two
+    /// vector loads) and its sound speed, mass and role (one), by three 4 x 4 transposes; CS: the sound
+    /// speed is read (artificial viscosity, delta-SPH).
+    template <bool CS, class Neigh, class Packed> SPHLSM_INLINE void load4(int jend, const Neigh neigh, const Packed pk) const
+    {
+      double *const in = stage + SPH_NSTAGE_OUT * stride;
+      for (int jj = 0; jj < jend; jj += 4) {
+        __m256d lo[4], hi[4], b[4], c[4];
+        for (int k = 0; k < 4; k++) {
+          const int j = neigh(jj + k);
+          const double *const p = &pk(j, PK_X);
+          lo[k] = _mm256_loadu_pd(p);
+          hi[k] = _mm256_loadu_pd(p + 4);
+          b[k] = _mm256_loadu_pd(&pk(j, PK_CS));
+        }
+        sph_transpose4(lo[0], lo[1], lo[2], lo[3], c);    // x, y, z, vx
+        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + q) * stride + jj, c[q]);
+        sph_transpose4(hi[0], hi[1], hi[2], hi[3], c);    // vy, vz, rho, P/rho^2
+        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + 4 + q) * stride + jj, c[q]);
+        sph_transpose4(b[0], b[1], b[2], b[3], c);        // sound speed, mass, role, pad
+        if (CS) _mm256_storeu_pd(in + PK_CS * stride + jj, c[0]);
+        _mm256_storeu_pd(in + PK_MASS * stride + jj, c[1]);
+        _mm256_storeu_pd(in + PK_ROLE * stride + jj, c[2]);
+      }
+    }
     /// add()'s neighbours 0 to 4 floor(jnum/4) - 1, four at a time; returns where it stopped.
     template <int XSPH, class Neigh> SPHLSM_INLINE int add4(int jnum, const Neigh neigh, SPHRowShares &own) const
     {
       const __m256d zero = _mm256_setzero_pd();
       __m256d fx = zero, fy = zero, fz = zero, vm = zero;
-      // rows r0-r3 (one value of four neighbours each) to columns c[k] (four values of neighbour k)
-      const auto transpose = [](__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d c[4]) {
-        const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-        const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-        c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
-        c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-        c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
-        c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-      };
       int jj = 0;
       for (; jj + 4 <= jnum; jj += 4) {
         const double *const s = stage + jj;
@@ -785,8 +880,8 @@ namespace phys {
         fz = _mm256_add_pd(fz, r2);
         vm = _mm256_max_pd(vm, r7);
         __m256d lo[4], hi[4];    // per neighbour: force and density rate; XSPH sum and viscous rate
-        transpose(r0, r1, r2, r3, lo);
-        transpose(r4, r5, r6, r7, hi);
+        sph_transpose4(r0, r1, r2, r3, lo);
+        sph_transpose4(r4, r5, r6, r7, hi);
         for (int k = 0; k < 4; k++) {
           double *const a = acc + long(SPH_NACC) * neigh(jj + k);
           _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), lo[k]));
@@ -851,17 +946,38 @@ namespace phys {
                                 pk(i, PK_V), pk(i, PK_V + 1), pk(i, PK_V + 2)};
     const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
     const T cut2 = T(4) * prm.h * prm.h;
+    const int jend = HALF && !COMP ? sph_row_end<T>(jnum) : jnum;
+
+    // a half row of doubles with AVX reads its neighbours' values from the stage (SPHScatter::load4), others
+    // from the packed array
+#ifdef SPHLSM_AVX_ADD
+    constexpr bool STAGED = HALF && !COMP && std::is_same_v<T, double>;
+#else
+    constexpr bool STAGED = false;
+#endif
+    const double *staged = nullptr;
+    long ins = 0;
+    if constexpr (STAGED) {
+      scatter.template load4<VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE>(jend, neigh, pk);
+      staged = scatter.stage + SPH_NSTAGE_OUT * scatter.stride;
+      ins = scatter.stride;
+    }
+    const auto value = [&](int jj, int j, int k) SPHLSM_ALWAYS_INLINE -> T {
+      if constexpr (STAGED) return staged[k * ins + jj];
+      else return pk(j, k);
+    };
 
     // neighbour jj (valid: jj < jnum; others add nothing: a half list's padding, read as it is, or in the
     // compensated loop the last neighbour again, loaded for every lane)
     const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
-      const int j = neigh((HALF && !COMP) || valid ? jj : jnum - 1);
-      const T delx = xi - pk(j, PK_X), dely = yi - pk(j, PK_X + 1), delz = zi - pk(j, PK_X + 2);
+      const int j = STAGED ? 0 : neigh((HALF && !COMP) || valid ? jj : jnum - 1);
+      const T delx = xi - value(jj, j, PK_X), dely = yi - value(jj, j, PK_X + 1), delz = zi - value(jj, j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
-      const T rj = pk(j, PK_ROLE);
+      const T rj = value(jj, j, PK_ROLE);
       const bool in = valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
-      const FluidParticle<T> b = {pk(j, PK_RHO), pk(j, PK_PRHO2), pk(j, PK_CS), pk(j, PK_MASS),
-                                  pk(j, PK_V), pk(j, PK_V + 1), pk(j, PK_V + 2)};
+      const FluidParticle<T> b = {value(jj, j, PK_RHO), value(jj, j, PK_PRHO2), value(jj, j, PK_CS),
+                                  value(jj, j, PK_MASS), value(jj, j, PK_V), value(jj, j, PK_V + 1),
+                                  value(jj, j, PK_V + 2)};
       // a pair that is not `in` is taken at twice the support radius, where both kernels and their
       // gradients are 0 (clamped) and so is the repulsion (its range is at most the support): all it gives
       // is 0 times finite values, without a select per term (only the viscous rate takes one)
@@ -905,7 +1021,6 @@ namespace phys {
     if constexpr (!COMP) {
       T s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0, s10 = 0, s11 = 0, s12 = 0;
       T vm = 0;
-      const int jend = HALF ? sph_row_end<T>(jnum) : jnum;
       SPHLSM_SIMD(reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12) reduction(max : vm))
       for (int jj = 0; jj < jend; jj++) {
         const FluidRowTerm<T> t = term(jj, !HALF || jj < jnum);

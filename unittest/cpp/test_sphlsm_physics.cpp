@@ -368,7 +368,7 @@ int main()
     }
     int neigh[jnum];
     for (int jj = 0; jj < jnum; jj++) neigh[jj] = jj + 1;    // atom 0's neighbours: 1 .. 37
-    auto P = [&](int j, int k) { return pk[sph_packed_index(n, j, k)]; };
+    const SPHPackedView<double> P = {pk, long(n)};
     double want[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     int inreach = 0;
     const FluidParticle<double> a = {P(0, PK_RHO), P(0, PK_PRHO2), P(0, PK_CS), P(0, PK_MASS), P(0, PK_V), P(0, PK_V + 1),
@@ -398,7 +398,7 @@ int main()
     const SPHPairTable<double> td = sph_pair_table<double>(false);
     const SPHPairTable<float> tf = sph_pair_table<float>(false);
     const FluidParams<float> prmf = fluid_params_as<float>(prm);
-    auto Pf = [&](int j, int k) { return pkf[sph_packed_index(n, j, k)]; };
+    const SPHPackedView<float> Pf = {pkf, int(n)};
     const FluidRowSums rd = sph_fluid_row<SPHVariant<double, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 1>(
         prm, td, 0, jnum, nb, P);
     const FluidRowSums rf = sph_fluid_row<SPHVariant<float, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>, 0>(
