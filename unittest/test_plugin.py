@@ -63,10 +63,12 @@ def test_kokkos_style_without_kokkos_is_an_error(need_kokkos):
 
 
 def test_pair_loop_vectorised():
-    """Every compiled variant of the fluid pair loop (phys::sph_fluid_row, plain and /kk) is a SIMD loop with
-    vector gathers when the plugin is built for an AVX-512 CPU (SPHLSM_NATIVE, the default); on an AVX2 CPU
-    every variant is a SIMD loop (packed square roots; GCC emulates the gathers).  The float ones once stayed
-    scalar there (64-bit offsets: sph_packed_index, the /kk form's neighbour stride).  A change that
+    """Every compiled variant of the fluid pair loop (phys::sph_fluid_row, plain and /kk) is a SIMD loop
+    (packed square roots) when the plugin is built for an AVX2 or AVX-512 CPU (SPHLSM_NATIVE, the default),
+    and on an AVX-512 CPU every one that reads the packed array gathers by vector gathers (on AVX2 GCC
+    emulates them; a half row of doubles reads its neighbours' values from the stage, SPHScatter::load4).
+    The float ones once stayed scalar on AVX2 (64-bit offsets: sph_packed_index, the /kk form's neighbour
+    stride).  A change that
     stops GCC from vectorising a variant passes every other test and only costs time: a shift of a bit mask
     once made the delta-SPH and repulsion variants scalar (doc/benchmarks.md)."""
     cache = (PLUGIN.parent / "CMakeCache.txt").read_text() if (PLUGIN.parent / "CMakeCache.txt").exists() else ""
@@ -79,14 +81,22 @@ def test_pair_loop_vectorised():
                              text=True, check=True).stdout
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("no objdump")
-    gathers, name = {}, None
+    sqrts, gathers, name = {}, {}, None
     for line in asm.splitlines():
         if line.endswith(">:"):
             name = line[line.index("<") + 1:-2] if "sph_fluid_row<" in line and "@plt" not in line else None
             if name:
-                gathers[name] = 0
-        elif name and ("vgather" in line if avx512 else "vsqrtp" in line):
-            gathers[name] += 1
-    assert len(gathers) >= 96, len(gathers)    # 48 variants x (with / without the virial), each form
-    scalar = [n for n, g in gathers.items() if g == 0]
-    assert not scalar, f"{len(scalar)} of {len(gathers)} variants not vectorised, e.g. {scalar[0][:300]}"
+                sqrts[name] = gathers[name] = 0
+        elif name:
+            sqrts[name] += "vsqrtp" in line
+            gathers[name] += "vgather" in line
+    assert len(sqrts) >= 96, len(sqrts)    # 48 variants x (with / without the virial), each form
+    scalar = [n for n, g in sqrts.items() if g == 0]
+    assert not scalar, f"{len(scalar)} of {len(sqrts)} variants not vectorised, e.g. {scalar[0][:300]}"
+    # with AVX-512 the loops that read the packed array gather by hardware; a half row of doubles reads the
+    # stage (SPHScatter::load4), not the packed array
+    staged = [n for n in sqrts if "SPHVariant<double, false" in n and "SPHScatter" in n]
+    assert staged, "no half row of doubles among the variants"
+    if avx512:
+        ungathered = [n for n, g in gathers.items() if g == 0 and n not in staged]
+        assert not ungathered, f"{len(ungathered)} variants without vector gathers, e.g. {ungathered[0][:300]}"

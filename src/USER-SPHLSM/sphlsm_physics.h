@@ -657,19 +657,26 @@ namespace phys {
 #define SPHLSM_LANES(T) int(128 / sizeof(T))
 #endif
 
-/// Lanes a pair loop in T runs at once on CPUs: GCC sizes its vectors by the loop's narrowest type,
-/// the int neighbour index, so one vector of ints (512-bit with AVX-512, see CMakeLists.txt, 256-bit
-/// with AVX, else 128-bit): 8 doubles (two vectors) or 8 floats with AVX2; 1 on a GPU.  A half
-/// list's rows are padded to it.
+/// Lanes a pair loop in T runs at once on CPUs: GCC sizes its vectors by the loop's narrowest type
+/// (512-bit with AVX-512, see CMakeLists.txt, 256-bit with AVX, else 128-bit; 1 on a GPU).  A loop that
+/// reads the packed array has the int neighbour index, so one vector of ints: 8 doubles (two vectors) or
+/// 8 floats with AVX2.  A half row of doubles with AVX reads its neighbours' values from the stage
+/// (SPHScatter::load4) and has no int: one vector of doubles, 4 with AVX2 (8 forced by simdlen(8) took
+/// 6 % longer, doc/benchmarks.md).  A half list's rows are padded to it.
 #define SPHLSM_MIN_SIZE(T) (sizeof(T) < sizeof(int) ? sizeof(T) : sizeof(int))
+#ifdef SPHLSM_AVX_ADD
+#define SPHLSM_LANE_SIZE(T) (sizeof(T) == sizeof(double) ? sizeof(T) : SPHLSM_MIN_SIZE(T))
+#else
+#define SPHLSM_LANE_SIZE(T) SPHLSM_MIN_SIZE(T)
+#endif
 #if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
 #define SPHLSM_VLEN(T) 1
 #elif defined(SPHLSM_HW_GATHERS) && defined(__AVX512F__)
-#define SPHLSM_VLEN(T) int(64 / SPHLSM_MIN_SIZE(T))
+#define SPHLSM_VLEN(T) int(64 / SPHLSM_LANE_SIZE(T))
 #elif defined(__AVX__)
-#define SPHLSM_VLEN(T) int(32 / SPHLSM_MIN_SIZE(T))
+#define SPHLSM_VLEN(T) int(32 / SPHLSM_LANE_SIZE(T))
 #else
-#define SPHLSM_VLEN(T) int(16 / SPHLSM_MIN_SIZE(T))
+#define SPHLSM_VLEN(T) int(16 / SPHLSM_LANE_SIZE(T))
 #endif
 
   /// How far a half list's row of jnum neighbours is read: jnum rounded up to the SIMD width, so
@@ -784,7 +791,7 @@ namespace phys {
   /// rank, so no two writers): acc[SPH_NACC j + q], q = 0-2 the force, 3 the density rate, 4-6 the
   /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
   /// pair's virial into vhalf[6j..] (the other half is the row's, add_own).  The SIMD loop stores each
-  /// neighbour's share in stage (SPH_NSTAGE rows of `stride` >= the row's length: contiguous
+  /// neighbour's share in stage (its first SPH_NSTAGE_OUT rows of `stride` >= the row's length: contiguous
   /// vector stores), then add() adds them one neighbour at a time and returns their sums the row
   /// itself needs (SPHRowShares): so the SIMD loop keeps 4 sums fewer in registers.  With AVX,
   /// add() takes four neighbours at a time (add4): their shares out of the stage's rows by 4 x 4
@@ -839,10 +846,19 @@ namespace phys {
     /// The packed values (PK_X to PK_ROLE) of neighbours 0 to jend - 1 (jend a multiple of 4) into the
     /// stage's input rows, four neighbours at a time: each neighbour's first block (one cache line, two
     /// vector loads) and its sound speed, mass and role (one), by three 4 x 4 transposes; CS: the sound
-    /// speed is read (artificial viscosity, delta-SPH).
-    template <bool CS, class Neigh, class Packed> SPHLSM_INLINE void load4(int jend, const Neigh neigh, const Packed pk) const
+    /// speed is read (artificial viscosity, delta-SPH).  A neighbour that does not interact with the row's
+    /// particle (its role's entry of `interacts`, the row's particle's row of SPHPairTable::interacts, is 0)
+    /// and the padding (jj >= jnum) are staged at x = xfar, beyond the support from the row's particle: the
+    /// SIMD loop then takes a pair as in reach when rsq < cut2, with no test of role or padding.
+    template <bool CS, class Neigh, class Packed>
+    SPHLSM_INLINE void load4(int jnum, int jend, const Neigh neigh, const Packed pk,
+                             const SPHRoleRow<double> interacts, double xfar) const
     {
       double *const in = stage + SPH_NSTAGE_OUT * stride;
+      const __m256d e0 = _mm256_set1_pd(interacts.e0), e1 = _mm256_set1_pd(interacts.e1);
+      const __m256d e2 = _mm256_set1_pd(interacts.e2), e3 = _mm256_set1_pd(interacts.e3);
+      const __m256d far = _mm256_set1_pd(xfar), last = _mm256_set1_pd(double(jnum) - 0.5);
+      const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
       for (int jj = 0; jj < jend; jj += 4) {
         __m256d lo[4], hi[4], b[4], c[4];
         for (int k = 0; k < 4; k++) {
@@ -852,14 +868,23 @@ namespace phys {
           hi[k] = _mm256_loadu_pd(p + 4);
           b[k] = _mm256_loadu_pd(&pk(j, PK_CS));
         }
-        sph_transpose4(lo[0], lo[1], lo[2], lo[3], c);    // x, y, z, vx
-        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + q) * stride + jj, c[q]);
-        sph_transpose4(hi[0], hi[1], hi[2], hi[3], c);    // vy, vz, rho, P/rho^2
-        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + 4 + q) * stride + jj, c[q]);
         sph_transpose4(b[0], b[1], b[2], b[3], c);        // sound speed, mass, role, pad
         if (CS) _mm256_storeu_pd(in + PK_CS * stride + jj, c[0]);
         _mm256_storeu_pd(in + PK_MASS * stride + jj, c[1]);
         _mm256_storeu_pd(in + PK_ROLE * stride + jj, c[2]);
+        // sph_role_pick by vector selects
+        const __m256d role = c[2];
+        __m256d pick = _mm256_blendv_pd(e3, e2, _mm256_cmp_pd(role, _mm256_set1_pd(2.5), _CMP_LT_OQ));
+        pick = _mm256_blendv_pd(pick, e1, _mm256_cmp_pd(role, _mm256_set1_pd(1.5), _CMP_LT_OQ));
+        pick = _mm256_blendv_pd(pick, e0, _mm256_cmp_pd(role, _mm256_set1_pd(0.5), _CMP_LT_OQ));
+        const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(pick, _mm256_set1_pd(0.5), _CMP_GT_OQ),
+                                           _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(double(jj)), lanes), last,
+                                                         _CMP_LT_OQ));
+        sph_transpose4(lo[0], lo[1], lo[2], lo[3], c);    // x, y, z, vx
+        c[0] = _mm256_blendv_pd(far, c[0], keep);
+        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + q) * stride + jj, c[q]);
+        sph_transpose4(hi[0], hi[1], hi[2], hi[3], c);    // vy, vz, rho, P/rho^2
+        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + 4 + q) * stride + jj, c[q]);
       }
     }
     /// add()'s neighbours 0 to 4 floor(jnum/4) - 1, four at a time; returns where it stopped.
@@ -958,7 +983,8 @@ namespace phys {
     const double *staged = nullptr;
     long ins = 0;
     if constexpr (STAGED) {
-      scatter.template load4<VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE>(jend, neigh, pk);
+      scatter.template load4<VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE>(jnum, jend, neigh, pk, interacts,
+                                                                          xi + T(4) * prm.h);
       staged = scatter.stage + SPH_NSTAGE_OUT * scatter.stride;
       ins = scatter.stride;
     }
@@ -968,13 +994,15 @@ namespace phys {
     };
 
     // neighbour jj (valid: jj < jnum; others add nothing: a half list's padding, read as it is, or in the
-    // compensated loop the last neighbour again, loaded for every lane)
+    // compensated loop the last neighbour again, loaded for every lane; a staged row ignores valid: load4
+    // put its padding beyond the support)
     const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
       const int j = STAGED ? 0 : neigh((HALF && !COMP) || valid ? jj : jnum - 1);
       const T delx = xi - value(jj, j, PK_X), dely = yi - value(jj, j, PK_X + 1), delz = zi - value(jj, j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
-      const T rj = value(jj, j, PK_ROLE);
-      const bool in = valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
+      // staged: the role and the padding are in the staged position already (load4)
+      const T rj = STAGED && DIFF == DIFF_NONE && !REPEL ? T(0) : value(jj, j, PK_ROLE);
+      const bool in = STAGED ? rsq < cut2 : valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
       const FluidParticle<T> b = {value(jj, j, PK_RHO), value(jj, j, PK_PRHO2), value(jj, j, PK_CS),
                                   value(jj, j, PK_MASS), value(jj, j, PK_V), value(jj, j, PK_V + 1),
                                   value(jj, j, PK_V + 2)};
