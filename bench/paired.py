@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""Two builds of the plugin against each other, measured in pairs: the fluid
+bench's block (bench/fluid.py) run by both at the same time, one per core,
+the cores swapped each round, so that both see the same load of a shared,
+noisy machine (back to back, the same build's pair time varied by 40 % here).
+
+    tools/devenv run -- python3 bench/paired.py DIR_OLD DIR_NEW [--rounds 16]
+        [--steps 30] [--n 46] [--kk] [--pair-args "viscosity laminar 1e-6"] [--out DIR]
+
+DIR_OLD and DIR_NEW hold a sphlsmplugin.so each (e.g. a copy of build/plugin
+saved before a change).  Each run is a process of its own on one core
+(plain form on 1 rank, or with --kk the /kk form on 1 OpenMP thread); what is
+compared is the Pair time of the run's log.  Prints new / old for every round
+and their geometric mean with its standard error and the median; with --out
+writes DIR/paired.json.  Needs two cores.
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve()
+sys.path.insert(0, str(HERE.parent))
+
+import common  # noqa: E402
+import fluid  # noqa: E402
+
+
+def worker(n, steps, kk, pair_args, log):
+    from lammps import lammps
+    lmp = lammps(cmdargs=common.lammps_args(kk) + ["-log", log])
+    lmp.commands_list(fluid.block(n, False, pair_args) + ["thermo 0", "run 0", f"run {steps}"])
+    lib = lmp.lib
+    lmp.close()
+    common.finalize(lib)
+
+
+def pair_time(log):
+    return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", Path(log).read_text(), re.M)[-1])
+
+
+def start(plugin_dir, core, a, log):
+    env = dict(os.environ, LAMMPS_PLUGIN_PATH=str(Path(plugin_dir).resolve()), OMP_NUM_THREADS="1",
+               OMP_PROC_BIND="false")
+    cmd = ["taskset", "-c", str(core), sys.executable, str(HERE), "--worker", log, "--n", str(a.n), "--steps",
+           str(a.steps), "--pair-args", a.pair_args] + (["--kk"] if a.kk else [])
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("old", nargs="?")
+    ap.add_argument("new", nargs="?")
+    ap.add_argument("--rounds", type=int, default=16)
+    ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--n", type=int, default=46)
+    ap.add_argument("--kk", action="store_true")
+    ap.add_argument("--pair-args", default="viscosity laminar 1e-6")
+    ap.add_argument("--out")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.worker:
+        worker(a.n, a.steps, a.kk, a.pair_args, a.worker)
+        return 0
+    if not a.old or not a.new:
+        ap.error("give the two plugin folders, DIR_OLD DIR_NEW")
+    for d in (a.old, a.new):
+        if not (Path(d) / "sphlsmplugin.so").exists():
+            ap.error(f"no sphlsmplugin.so in {d}")
+    if (os.cpu_count() or 1) < 2:
+        ap.error("paired runs need two cores")
+    ratios, times = [], {"old": [], "new": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(a.rounds):
+            cores = (0, 1) if k % 2 == 0 else (1, 0)    # old's core, new's core
+            logs = [os.path.join(tmp, f"{w}{k}.log") for w in ("old", "new")]
+            procs = [start(d, c, a, log) for d, c, log in zip((a.old, a.new), cores, logs)]
+            for p in procs:
+                err = p.communicate()[1]
+                if p.returncode != 0:
+                    raise RuntimeError(f"a paired run failed:\n{err[-2000:]}")
+            t_old, t_new = pair_time(logs[0]), pair_time(logs[1])
+            times["old"].append(t_old)
+            times["new"].append(t_new)
+            ratios.append(t_new / t_old)
+            print(f"round {k + 1}: old {t_old:.3f} s (core {cores[0]}), new {t_new:.3f} s (core {cores[1]}), "
+                  f"new / old {ratios[-1]:.3f}", flush=True)
+    logs_ = [math.log(r) for r in ratios]
+    mean = statistics.fmean(logs_)
+    se = statistics.stdev(logs_) / math.sqrt(len(logs_)) if len(logs_) > 1 else float("nan")
+    result = {"bench": "paired", "machine": common.machine(), "old": str(a.old), "new": str(a.new),
+              "form": "kk, 1 thread" if a.kk else "plain, 1 rank", "block": f"{a.n}^3", "steps": a.steps,
+              "pair_args": a.pair_args, "pair_time_s": times, "new_over_old": ratios,
+              "geometric_mean": math.exp(mean), "standard_error_of_log": se, "median": statistics.median(ratios)}
+    print(f"new / old over {len(ratios)} rounds: geometric mean {math.exp(mean):.3f} (standard error of the log "
+          f"{se:.3f}), median {statistics.median(ratios):.3f}")
+    if a.out:
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "paired.json").write_text(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
