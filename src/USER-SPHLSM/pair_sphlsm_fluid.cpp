@@ -178,8 +178,10 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
     for (int ii = 0; ii < inum; ii++) longest = numneigh[ilist[ii]] > longest ? numneigh[ilist[ii]] : longest;
   const long stride = HALF ? phys::sph_stage_stride(longest + SPHLSM_LANES(T)) : 0;
   if (stage.size() < size_t(phys::SPH_NSTAGE * stride)) stage.resize(phys::SPH_NSTAGE * stride);
+  if (std::is_same_v<T, float> && stage_f.size() < size_t(phys::SPH_NSTAGE * stride))
+    stage_f.resize(phys::SPH_NSTAGE * stride);
   if (near.size() < size_t(stride)) near.resize(stride);
-  const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride};
+  const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride, stage_f.data()};
   const T cut2 = T(4) * prm.h * prm.h;
 
   for (int ii = 0; ii < inum; ii++) {

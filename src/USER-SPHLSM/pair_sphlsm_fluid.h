@@ -89,6 +89,7 @@ class PairSPHLSMFluid : public Pair {
   double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
   double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
   std::vector<double> stage;     // neigh half: a row's neighbours' shares (phys::SPHScatter)
+  std::vector<float> stage_f;    // neigh half, precision float: the same in float (a staged row's)
   std::vector<int> near;         // neigh half: a row's neighbours in reach (phys::sph_in_reach)
   int nmax;
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)

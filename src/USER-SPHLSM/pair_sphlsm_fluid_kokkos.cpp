@@ -206,6 +206,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
       d_near = decltype(d_near)("sphlsm/fluid:near", nchunk * chunk_stride);
       d_stage = decltype(d_stage)("sphlsm/fluid:stage", nchunk * phys::SPH_NSTAGE * chunk_stride);
     }
+    if (params.precision == phys::PREC_FLOAT && (long) d_stage_f.extent(0) < nchunk * phys::SPH_NSTAGE * chunk_stride)
+      d_stage_f = decltype(d_stage_f)("sphlsm/fluid:stage_f", nchunk * phys::SPH_NSTAGE * chunk_stride);
   }
   phys::sph_dispatch(params, [&](auto variant) {
     using Var = decltype(variant);
@@ -358,7 +360,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::memory_usa
 {
   return Pair::memory_usage() + 6.0 * nmax * sizeof(double) + d_packed.size() * sizeof(double) +
          d_packed_f.size() * sizeof(float) + (d_acc.size() + d_vhalf.size() + d_stage.size()) * sizeof(double) +
-         d_near.size() * sizeof(int);
+         d_stage_f.size() * sizeof(float) + d_near.size() * sizeof(int);
 }
 
 /* ----------------------------------------------------------------------
@@ -379,7 +381,9 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   double *const acc = d_acc.data() + long(c) * phys::SPH_NACC * chunk_atoms;
   double *const vh = VIRIAL ? d_vhalf.data() + long(c) * 6 * chunk_atoms : nullptr;
   int *const near = d_near.data() + c * chunk_stride;
-  const phys::SPHScatter scatter = {acc, vh, d_stage.data() + c * phys::SPH_NSTAGE * chunk_stride, chunk_stride};
+  float *const stage_f = d_stage_f.extent(0) ? d_stage_f.data() + c * phys::SPH_NSTAGE * chunk_stride : nullptr;
+  const phys::SPHScatter scatter = {acc, vh, d_stage.data() + c * phys::SPH_NSTAGE * chunk_stride, chunk_stride,
+                                    stage_f};
   const T cut2 = T(4) * prm.h * prm.h;
   const int nstride = d_neighbors.stride(1);
   const int end = (c + 1) * chunk_rows < inum_kk ? (c + 1) * chunk_rows : inum_kk;

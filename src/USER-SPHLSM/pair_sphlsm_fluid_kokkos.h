@@ -135,6 +135,7 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   int nchunk = 0, chunk_rows = 0, inum_kk = 0, nsum = 0, newton_kk = 0;
   long chunk_atoms = 0, chunk_stride = 0;    // atoms a block's sums hold; the stage's row stride
   Kokkos::View<double *, DeviceType> d_acc, d_vhalf, d_stage;
+  Kokkos::View<float *, DeviceType> d_stage_f;    // precision float: a staged row's shares and values
   Kokkos::View<int *, DeviceType> d_near;
   void compute_half();
 

@@ -26,10 +26,10 @@
 #include <cmath>
 #include <type_traits>
 
-/// SPHLSM_AVX_ADD: on CPUs with AVX a half list's row of doubles picks its neighbours in reach
-/// (sph_in_reach), stages their values (SPHScatter::load4) and adds their shares to their sums
-/// (SPHScatter::add) by AVX vector code, four neighbours at a time; elsewhere (and in GPU code) scalar
-/// loops do it, and the SIMD loop reads the neighbours' values from the packed array.
+/// SPHLSM_AVX_ADD: on CPUs with AVX a half list's row of doubles or floats (not compensated) picks its
+/// neighbours in reach (sph_in_reach), stages their values (SPHScatter::load4, load8) and adds their shares
+/// to their sums (SPHScatter::add) by AVX vector code, four (floats: eight) neighbours at a time; elsewhere
+/// (and in GPU code) scalar loops do it, and the SIMD loop reads the neighbours' values from the packed array.
 #if defined(__AVX__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__) && !defined(__SYCL_DEVICE_ONLY__)
 #define SPHLSM_AVX_ADD 1
 #include <immintrin.h>
@@ -458,9 +458,19 @@ namespace phys {
   /// on the fluid bench's block (1 rank, 40 steps, pair time): 2.94 s indexed (a gather), 2.69 s so.  (A
   /// select between values loaded from memory, or a shift of a bit mask, stopped GCC 14 from vectorising
   /// the loop: unittest/test_plugin.py::test_pair_loop_vectorised checks for vector gathers.)
-  template <class T> SPHLSM_INLINE T sph_role_pick(const SPHRoleRow<T> row, T role)
+  /// V: T, or a vector of T (GCC vector extensions: SPHScatter::load4 and load8 pick for four or eight
+  /// neighbours at once; sph_splat broadcasts the row's entries).
+  template <class V, class T> SPHLSM_INLINE V sph_splat(T x)
   {
-    return role < T(0.5) ? row.e0 : role < T(1.5) ? row.e1 : role < T(2.5) ? row.e2 : row.e3;
+    if constexpr (std::is_arithmetic_v<V>) return x;
+    else return V{} + x;
+  }
+  template <class T, class V> SPHLSM_INLINE V sph_role_pick(const SPHRoleRow<T> row, V role)
+  {
+    return role < T(0.5)   ? sph_splat<V>(row.e0)
+           : role < T(1.5) ? sph_splat<V>(row.e1)
+           : role < T(2.5) ? sph_splat<V>(row.e2)
+                           : sph_splat<V>(row.e3);
   }
   static_assert(SPH_NROLES == 4, "sph_role_pick picks among four roles");
 
@@ -660,9 +670,9 @@ namespace phys {
 /// Lanes a pair loop in T runs at once on CPUs: GCC sizes its vectors by the loop's narrowest type
 /// (512-bit with AVX-512, see CMakeLists.txt, 256-bit with AVX, else 128-bit; 1 on a GPU).  A loop that
 /// reads the packed array has the int neighbour index, so one vector of ints: 8 doubles (two vectors) or
-/// 8 floats with AVX2.  A half row of doubles with AVX reads its neighbours' values from the stage
-/// (SPHScatter::load4) and has no int: one vector of doubles, 4 with AVX2 (8 forced by simdlen(8) took
-/// 6 % longer, doc/benchmarks.md).  A half list's rows are padded to it.
+/// 8 floats with AVX2.  A half row with AVX reads its neighbours' values from the stage
+/// (SPHScatter::load4, load8) and has no int: one vector, 4 doubles or 8 floats with AVX2 (8 doubles
+/// forced by simdlen(8) took 6 % longer, doc/benchmarks.md).  A half list's rows are padded to it.
 #define SPHLSM_MIN_SIZE(T) (sizeof(T) < sizeof(int) ? sizeof(T) : sizeof(int))
 #ifdef SPHLSM_AVX_ADD
 #define SPHLSM_LANE_SIZE(T) (sizeof(T) == sizeof(double) ? sizeof(T) : SPHLSM_MIN_SIZE(T))
@@ -731,6 +741,37 @@ namespace phys {
     c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
     c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
   }
+  /// An 8 x 8 block of floats transposed: r[k] lane l to c[l] lane k.
+  inline void sph_transpose8(const __m256 r[8], __m256 c[8])
+  {
+    __m256 t[8], u[8];
+    for (int k = 0; k < 8; k += 2) {
+      t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);
+      t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]);
+    }
+    for (int k = 0; k < 8; k += 4) {
+      u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);
+      u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xEE);
+      u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
+      u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xEE);
+    }
+    for (int k = 0; k < 4; k++) {
+      c[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+      c[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+    }
+  }
+#endif
+
+#ifdef SPHLSM_AVX_ADD
+  /// The four neighbours j0-j3 of an in-reach test whose bits are set in mask, moved to the front of a
+  /// vector by a byte shuffle (SPH_COMPACT_LUT) and stored at near + m; returns m plus their number.
+  inline int sph_compact4(int *near, int m, int j0, int j1, int j2, int j3, int mask)
+  {
+    const __m128i idx = _mm_set_epi32(j3, j2, j1, j0);
+    const __m128i lut = _mm_load_si128(reinterpret_cast<const __m128i *>(SPH_COMPACT_LUT.b[mask]));
+    _mm_storeu_si128(reinterpret_cast<__m128i *>(near + m), _mm_shuffle_epi8(idx, lut));
+    return m + __builtin_popcount(unsigned(mask));
+  }
 #endif
 
   /// The neighbours of i within the support (rsq < cut2, as sph_fluid_row decides) among its jnum
@@ -738,9 +779,9 @@ namespace phys {
   /// them alone computes what it computes over the whole list (those beyond add zero) without the
   /// list's skin: about a third of its pairs.  near[m] to near[sph_row_end<T>(m) - 1] are set to i
   /// (the padding a half list's row reads and drops): near holds at least jnum + SPHLSM_VLEN(T).
-  /// With AVX, doubles take four neighbours at a time: their positions by one vector load each, the four
-  /// squared distances by a 4 x 4 transpose, the indices of those in reach moved to the front of a vector
-  /// by a byte shuffle (SPH_COMPACT_LUT) and stored at near + m.
+  /// With AVX, four neighbours at a time: their positions by one vector load each (4 doubles or floats:
+  /// x, y, z, vx), the four squared distances by a 4 x 4 transpose, the indices of those in reach moved
+  /// to the front (sph_compact4).
   template <class Neigh, class Packed, class T>
   SPHLSM_INLINE int sph_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2, int *near)
   {
@@ -759,11 +800,21 @@ namespace phys {
         sph_transpose4(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1), _mm256_mul_pd(d2, d2), _mm256_mul_pd(d3, d3),
                        c);
         const __m256d rsq = _mm256_add_pd(_mm256_add_pd(c[0], c[1]), c[2]);
-        const int mask = _mm256_movemask_pd(_mm256_cmp_pd(rsq, c2, _CMP_LT_OQ));
-        const __m128i idx = _mm_set_epi32(j3, j2, j1, j0);
-        const __m128i lut = _mm_load_si128(reinterpret_cast<const __m128i *>(SPH_COMPACT_LUT.b[mask]));
-        _mm_storeu_si128(reinterpret_cast<__m128i *>(near + m), _mm_shuffle_epi8(idx, lut));
-        m += __builtin_popcount(unsigned(mask));
+        m = sph_compact4(near, m, j0, j1, j2, j3, _mm256_movemask_pd(_mm256_cmp_pd(rsq, c2, _CMP_LT_OQ)));
+      }
+    } else if constexpr (std::is_same_v<T, float>) {
+      const __m128 ri = _mm_loadu_ps(&pk(i, PK_X)), c2 = _mm_set1_ps(cut2);
+      for (; jj + 4 <= jnum; jj += 4) {
+        const int j0 = neigh(jj), j1 = neigh(jj + 1), j2 = neigh(jj + 2), j3 = neigh(jj + 3);
+        __m128 d0 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j0, PK_X))), d1 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j1, PK_X)));
+        __m128 d2 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j2, PK_X))), d3 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j3, PK_X)));
+        d0 = _mm_mul_ps(d0, d0);
+        d1 = _mm_mul_ps(d1, d1);
+        d2 = _mm_mul_ps(d2, d2);
+        d3 = _mm_mul_ps(d3, d3);
+        _MM_TRANSPOSE4_PS(d0, d1, d2, d3);
+        const __m128 rsq = _mm_add_ps(_mm_add_ps(d0, d1), d2);
+        m = sph_compact4(near, m, j0, j1, j2, j3, _mm_movemask_ps(_mm_cmplt_ps(rsq, c2)));
       }
     }
 #endif
@@ -800,46 +851,65 @@ namespace phys {
   /// same order either way; the row's own force is summed in four partial sums.
   ///
   /// With AVX the stage has SPH_NSTAGE_IN rows more, after the SPH_NSTAGE_OUT rows of the shares: the values
-  /// a row of doubles reads of its neighbours (row SPH_NSTAGE_OUT + k holds packed value k, PK_X to PK_ROLE),
-  /// copied there by load4 before the SIMD loop, so that the loop reads them by contiguous vector loads
-  /// instead of one scalar load per value and lane (GCC's gathers on AVX2).
+  /// a staged row reads of its neighbours (row SPH_NSTAGE_OUT + k holds packed value k, PK_X to PK_ROLE),
+  /// copied there by load4 (doubles; load8 into stage_f, floats) before the SIMD loop, so that the loop reads
+  /// them by contiguous vector loads instead of one scalar load per value and lane (GCC's gathers on AVX2).
   constexpr int SPH_NSTAGE_OUT = 14, SPH_NSTAGE_IN = PK_ROLE + 1, SPH_NSTAGE = SPH_NSTAGE_OUT + SPH_NSTAGE_IN;
   constexpr int SPH_NACC = 8;
   /// The stage's row stride (doubles) for rows of up to n values: an odd number of 64-byte lines, so that no
   /// two rows start at the same offset modulo 4 KiB (a load from one row would wait for stores to another
   /// that match it in the address bits below 4 KiB).
   SPHLSM_INLINE long sph_stage_stride(long n) { return ((n + 7) / 8 | 1) * 8; }
+  /// The staged x of four or eight neighbours (V, a GCC vector of T: SPHScatter::load4, load8): x where the
+  /// neighbour interacts with the row's particle (its role's entry of the row's `interacts`) and is not
+  /// padding (its lane's index below the row's jnum), else xfar, beyond the support.
+  template <class V, class T>
+  SPHLSM_INLINE V sph_staged_x(V x, V role, V lane, const SPHRoleRow<T> interacts, T jnum, T xfar)
+  {
+    return (sph_role_pick(interacts, role) > T(0.5)) & (lane < jnum - T(0.5)) ? x : sph_splat<V>(xfar);
+  }
   struct SPHScatter {
     double *acc, *vhalf;
     double *stage;
     long stride;
-    template <int XSPH, int VIRIAL, class T> SPHLSM_INLINE void put(int jj, const FluidRowTerm<T> &u) const
+    float *stage_f = nullptr;    ///< a staged half row of floats' stage (AVX): SPH_NSTAGE rows of `stride` floats
+    /// The stage of a row whose shares are kept in S: stage_f for a staged row of floats, else stage.
+    template <class S> SPHLSM_INLINE S *stage_as() const
     {
-      for (int q = 0; q < 4; q++) stage[q * stride + jj] = double(u.q[q]);
-      if (XSPH)
-        for (int q = 4; q < 7; q++) stage[q * stride + jj] = double(u.q[q]);
-      if (VIRIAL)
-        for (int q = 7; q < 13; q++) stage[q * stride + jj] = double(u.q[q]);
-      stage[13 * stride + jj] = double(u.visc_rate);
+      if constexpr (std::is_same_v<S, float>) return stage_f;
+      else return stage;
     }
-    template <int XSPH, int VIRIAL, class Neigh> SPHLSM_INLINE SPHRowShares add(int jnum, const Neigh neigh) const
+    template <int XSPH, int VIRIAL, class S, class T> SPHLSM_INLINE void put(int jj, const FluidRowTerm<T> &u) const
+    {
+      S *const st = stage_as<S>();
+      for (int q = 0; q < 4; q++) st[q * stride + jj] = S(u.q[q]);
+      if (XSPH)
+        for (int q = 4; q < 7; q++) st[q * stride + jj] = S(u.q[q]);
+      if (VIRIAL)
+        for (int q = 7; q < 13; q++) st[q * stride + jj] = S(u.q[q]);
+      st[13 * stride + jj] = S(u.visc_rate);
+    }
+    template <int XSPH, int VIRIAL, class S, class Neigh>
+    SPHLSM_INLINE SPHRowShares add(int jnum, const Neigh neigh) const
     {
       SPHRowShares own = {{0.0, 0.0, 0.0}, 0.0};
+      const S *const st = stage_as<S>();
       int jj = 0;
 #ifdef SPHLSM_AVX_ADD
-      jj = add4<XSPH>(jnum, neigh, own);
+      if constexpr (std::is_same_v<S, float>) jj = add8<XSPH>(jnum, neigh, own);
+      else jj = add4<XSPH>(jnum, neigh, own);
 #endif
       for (; jj < jnum; jj++) {
         double *const a = acc + long(SPH_NACC) * neigh(jj);
-        for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += stage[q * stride + jj];
-        for (int d = 0; d < 3; d++) own.f[d] -= stage[d * stride + jj];
-        const double vr = stage[13 * stride + jj];
+        for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += double(st[q * stride + jj]);
+        for (int d = 0; d < 3; d++) own.f[d] -= double(st[d * stride + jj]);
+        const double vr = double(st[13 * stride + jj]);
         a[7] = vr > a[7] ? vr : a[7];
         own.vmax = vr > own.vmax ? vr : own.vmax;
       }
       if (VIRIAL)
         for (jj = 0; jj < jnum; jj++)
-          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * stage[(7 + k) * stride + jj];
+          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * double(st[(7 + k) * stride + jj]);
       return own;
     }
 #ifdef SPHLSM_AVX_ADD
@@ -855,9 +925,6 @@ namespace phys {
                              const SPHRoleRow<double> interacts, double xfar) const
     {
       double *const in = stage + SPH_NSTAGE_OUT * stride;
-      const __m256d e0 = _mm256_set1_pd(interacts.e0), e1 = _mm256_set1_pd(interacts.e1);
-      const __m256d e2 = _mm256_set1_pd(interacts.e2), e3 = _mm256_set1_pd(interacts.e3);
-      const __m256d far = _mm256_set1_pd(xfar), last = _mm256_set1_pd(double(jnum) - 0.5);
       const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
       for (int jj = 0; jj < jend; jj += 4) {
         __m256d lo[4], hi[4], b[4], c[4];
@@ -872,16 +939,9 @@ namespace phys {
         if (CS) _mm256_storeu_pd(in + PK_CS * stride + jj, c[0]);
         _mm256_storeu_pd(in + PK_MASS * stride + jj, c[1]);
         _mm256_storeu_pd(in + PK_ROLE * stride + jj, c[2]);
-        // sph_role_pick by vector selects
         const __m256d role = c[2];
-        __m256d pick = _mm256_blendv_pd(e3, e2, _mm256_cmp_pd(role, _mm256_set1_pd(2.5), _CMP_LT_OQ));
-        pick = _mm256_blendv_pd(pick, e1, _mm256_cmp_pd(role, _mm256_set1_pd(1.5), _CMP_LT_OQ));
-        pick = _mm256_blendv_pd(pick, e0, _mm256_cmp_pd(role, _mm256_set1_pd(0.5), _CMP_LT_OQ));
-        const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(pick, _mm256_set1_pd(0.5), _CMP_GT_OQ),
-                                           _mm256_cmp_pd(_mm256_add_pd(_mm256_set1_pd(double(jj)), lanes), last,
-                                                         _CMP_LT_OQ));
         sph_transpose4(lo[0], lo[1], lo[2], lo[3], c);    // x, y, z, vx
-        c[0] = _mm256_blendv_pd(far, c[0], keep);
+        c[0] = sph_staged_x(c[0], role, lanes + double(jj), interacts, double(jnum), xfar);
         for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + q) * stride + jj, c[q]);
         sph_transpose4(hi[0], hi[1], hi[2], hi[3], c);    // vy, vz, rho, P/rho^2
         for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + 4 + q) * stride + jj, c[q]);
@@ -922,6 +982,67 @@ namespace phys {
       }
       _mm256_storeu_pd(v, vm);
       for (int k = 0; k < 4; k++) own.vmax = v[k] > own.vmax ? v[k] : own.vmax;
+      return jj;
+    }
+    /// load4 for a half row of floats (stage_f), eight neighbours at a time: each neighbour's first block
+    /// (8 floats: one vector load) by an 8 x 8 transpose, its sound speed, mass and role (4 floats) by a 4 x 4
+    /// transpose in each half of a vector.
+    template <bool CS, class Neigh, class Packed>
+    SPHLSM_INLINE void load8(int jnum, int jend, const Neigh neigh, const Packed pk, const SPHRoleRow<float> interacts,
+                             float xfar) const
+    {
+      float *const in = stage_f + SPH_NSTAGE_OUT * stride;
+      const __m256 lanes = _mm256_set_ps(7.0f, 6.0f, 5.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.0f);
+      for (int jj = 0; jj < jend; jj += 8) {
+        __m256 a[8], c[8], m[4];
+        __m128 b[8];
+        for (int k = 0; k < 8; k++) {
+          const int j = neigh(jj + k);
+          a[k] = _mm256_loadu_ps(&pk(j, PK_X));
+          b[k] = _mm_loadu_ps(&pk(j, PK_CS));
+        }
+        for (int k = 0; k < 4; k++) m[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(b[k]), b[k + 4], 1);
+        const __m256 u0 = _mm256_unpacklo_ps(m[0], m[1]), u1 = _mm256_unpackhi_ps(m[0], m[1]);
+        const __m256 u2 = _mm256_unpacklo_ps(m[2], m[3]), u3 = _mm256_unpackhi_ps(m[2], m[3]);
+        const __m256 role = _mm256_shuffle_ps(u1, u3, 0x44);    // and sound speed, mass: lanes in order
+        if (CS) _mm256_storeu_ps(in + PK_CS * stride + jj, _mm256_shuffle_ps(u0, u2, 0x44));
+        _mm256_storeu_ps(in + PK_MASS * stride + jj, _mm256_shuffle_ps(u0, u2, 0xEE));
+        _mm256_storeu_ps(in + PK_ROLE * stride + jj, role);
+        sph_transpose8(a, c);    // x, y, z, vx, vy, vz, rho, P/rho^2
+        c[0] = sph_staged_x(c[0], role, lanes + float(jj), interacts, float(jnum), xfar);
+        for (int q = 0; q < 8; q++) _mm256_storeu_ps(in + (PK_X + q) * stride + jj, c[q]);
+      }
+    }
+    /// add4 for a half row of floats (stage_f), eight neighbours at a time: their shares by an 8 x 8
+    /// transpose, each neighbour's converted to doubles and added to its cache line by two vector adds.
+    template <int XSPH, class Neigh> SPHLSM_INLINE int add8(int jnum, const Neigh neigh, SPHRowShares &own) const
+    {
+      const __m256 zero = _mm256_setzero_ps();
+      __m256d f = _mm256_setzero_pd(), vm = _mm256_setzero_pd();
+      int jj = 0;
+      for (; jj + 8 <= jnum; jj += 8) {
+        const float *const s = stage_f + jj;
+        __m256 r[8], c[8];
+        for (int q = 0; q < 4; q++) r[q] = _mm256_loadu_ps(s + q * stride);    // force, density rate
+        for (int q = 4; q < 7; q++) r[q] = XSPH ? _mm256_loadu_ps(s + q * stride) : zero;    // XSPH sum
+        r[7] = _mm256_loadu_ps(s + 13 * stride);    // viscous rate
+        sph_transpose8(r, c);
+        for (int k = 0; k < 8; k++) {
+          double *const a = acc + long(SPH_NACC) * neigh(jj + k);
+          const __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(c[k]));
+          const __m256d hi = _mm256_cvtps_pd(_mm256_extractf128_ps(c[k], 1));
+          _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), lo));
+          const __m256d h = _mm256_loadu_pd(a + 4);
+          _mm256_storeu_pd(a + 4, _mm256_blend_pd(_mm256_add_pd(h, hi), _mm256_max_pd(hi, h), 0x8));
+          f = _mm256_add_pd(f, lo);
+          vm = _mm256_max_pd(vm, hi);
+        }
+      }
+      double v[4];
+      _mm256_storeu_pd(v, f);
+      for (int d = 0; d < 3; d++) own.f[d] = -v[d];
+      _mm256_storeu_pd(v, vm);
+      own.vmax = v[3] > own.vmax ? v[3] : own.vmax;
       return jj;
     }
 #endif
@@ -973,19 +1094,24 @@ namespace phys {
     const T cut2 = T(4) * prm.h * prm.h;
     const int jend = HALF && !COMP ? sph_row_end<T>(jnum) : jnum;
 
-    // a half row of doubles with AVX reads its neighbours' values from the stage (SPHScatter::load4), others
-    // from the packed array
+    // a half row (not compensated) with AVX reads its neighbours' values from the stage (SPHScatter::load4,
+    // doubles; load8, floats), others from the packed array; a staged row keeps its neighbours' shares in T
+    // (S), others in double
 #ifdef SPHLSM_AVX_ADD
-    constexpr bool STAGED = HALF && !COMP && std::is_same_v<T, double>;
+    constexpr bool STAGED = HALF && !COMP;
 #else
     constexpr bool STAGED = false;
 #endif
-    const double *staged = nullptr;
+    using S = std::conditional_t<STAGED, T, double>;
+    const T *staged = nullptr;
     long ins = 0;
     if constexpr (STAGED) {
-      scatter.template load4<VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE>(jnum, jend, neigh, pk, interacts,
-                                                                          xi + T(4) * prm.h);
-      staged = scatter.stage + SPH_NSTAGE_OUT * scatter.stride;
+      constexpr bool CS = VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE;
+      if constexpr (std::is_same_v<T, double>)
+        scatter.template load4<CS>(jnum, jend, neigh, pk, interacts, xi + T(4) * prm.h);
+      else
+        scatter.template load8<CS>(jnum, jend, neigh, pk, interacts, xi + T(4) * prm.h);
+      staged = scatter.template stage_as<T>() + SPH_NSTAGE_OUT * scatter.stride;
       ins = scatter.stride;
     }
     const auto value = [&](int jj, int j, int k) SPHLSM_ALWAYS_INLINE -> T {
@@ -1039,7 +1165,7 @@ namespace phys {
         u.q[6] = xwb * dvz;
         for (int k = 7; k < 13; k++) u.q[k] = t.q[k];
         u.visc_rate = t.visc_rate;
-        scatter.template put<XSPH, VIRIAL>(jj, u);    // padding lanes (COMP) write past the row: never added
+        scatter.template put<XSPH, VIRIAL, S>(jj, u);    // padding lanes (COMP) write past the row: never added
       }
       return t;
     };
@@ -1098,7 +1224,7 @@ namespace phys {
       }
     }
     if constexpr (HALF) {
-      const SPHRowShares own = scatter.template add<XSPH, VIRIAL>(jnum, neigh);
+      const SPHRowShares own = scatter.template add<XSPH, VIRIAL, S>(jnum, neigh);
       if (!COMP) {
         for (int d = 0; d < 3; d++) tot[d] = own.f[d];
         vmax = own.vmax;

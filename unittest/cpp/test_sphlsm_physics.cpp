@@ -429,7 +429,8 @@ int main()
       using Var = decltype(var);
       constexpr long stride = n + SPHLSM_LANES(float);    // a row and its COMP padding
       double acc[SPH_NACC * n] = {}, vh[6 * n] = {}, stage[SPH_NSTAGE * stride];
-      const SPHScatter sc = {acc, vh, stage, stride};
+      float stage_f[SPH_NSTAGE * stride];    // a staged row of floats' (AVX)
+      const SPHScatter sc = {acc, vh, stage, stride, stage_f};
       int all[n], above[n + SPHLSM_VLEN(float)];
       double err = 0.0, scale[5] = {0, 0, 0, 0, 0}, vfull[6] = {0, 0, 0, 0, 0, 0}, vhalf[6] = {0, 0, 0, 0, 0, 0};
       FluidRowSums full[n];
@@ -478,6 +479,10 @@ int main()
                  "half vs full list, double laminar", 1e-12);
     half_vs_full(SPHVariant<float, true, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(), Pf, prmf, tf,
                  "half vs full list, kahan", 1e-5);
+    half_vs_full(SPHVariant<float, false, KERNEL_WENDLAND, VISC_ARTIFICIAL, DIFF_MOLTENI, 1, 1>(), Pf, prmf, tf,
+                 "half vs full list, float", 1e-5);
+    half_vs_full(SPHVariant<float, false, KERNEL_WENDLAND, VISC_LAMINAR, DIFF_NONE, 1, 0>(), Pf, prmf, tf,
+                 "half vs full list, float laminar", 1e-5);
   }
 
   // float instantiation compiles and agrees to float precision
