@@ -19,7 +19,9 @@ Metrics (ratio = ours/peer, higher is better):
   particle_steps_per_s_*: particles x full time steps / wall time;
   pairs_per_s_kk_2threads_vs_plain_2ranks: our /kk form on 2 threads against
     our plain form on 2 ranks (peer = ours plain);
-  cost_*: our plain 1-rank time per LAMMPS step with a term on against off;
+  cost_*: our plain 1-rank rate (steps/s) with a term on against off, both runs at once, one per core,
+    the cores swapped each round (bench/paired.py), medians of 2 x --reps rounds; the geometric mean of
+    the rounds' ratios and its standard error beside;
   scaling_slope: d log(time per step) / d log(particles), 10 k to 1 M (quick: 10 k to 30 k),
     plotted log-log in DIR/fluid_scaling.png;
   mpi_efficiency_1to2_ranks: t(1 rank) / (2 t(2 ranks)), ours (plain, double)
@@ -40,6 +42,7 @@ HERE = Path(__file__).resolve()
 sys.path.insert(0, str(HERE.parent))
 
 import common  # noqa: E402
+import paired  # noqa: E402
 DP, RHO0, C0 = 0.01, 1000.0, 20.0
 
 
@@ -157,20 +160,25 @@ def main():
     metrics.append({"name": "thread_efficiency_kk_1to2_threads", "ours": kk1["ours"] / (2 * kk["ours"]), "peer": 1.0,
                     "unit": "t(1 thread) / (2 t(2 threads)); peer: the ideal 1"})
 
-    # cost of the optional terms: plain, 1 rank, time per step with the term off / on
+    # cost of the optional terms: plain, 1 rank, loop time with the term on against off, measured in pairs
+    # (both at once, one per core, swapped each round: bench/paired.py), so that both see the same load
     nc = max(12, n // 2)
-    terms = [["base", nc, False, "viscosity none", "xsph 0", steps],
-             ["laminar", nc, False, "viscosity laminar 1e-6", "xsph 0", steps],
-             ["artificial", nc, False, "viscosity artificial 0.01", "xsph 0", steps],
-             ["delta", nc, False, "viscosity none delta 0.1", "xsph 0", steps],
-             ["xsph", nc, False, "viscosity none", "xsph 0.5", steps],
-             ["cubic", nc, False, "viscosity none kernel cubic", "xsph 0", steps],
+    plugin = os.environ.get("LAMMPS_PLUGIN_PATH", str(HERE.parents[1] / "build" / "plugin"))
+    base = (plugin, "viscosity none", "xsph 0")
+    terms = {"laminar": (plugin, "viscosity laminar 1e-6", "xsph 0"),
+             "artificial": (plugin, "viscosity artificial 0.01", "xsph 0"),
+             "delta": (plugin, "viscosity none delta 0.1", "xsph 0"),
+             "xsph": (plugin, "viscosity none", "xsph 0.5"),
+             "cubic": (plugin, "viscosity none kernel cubic", "xsph 0"),
              # no walls in the block: what the fluid pays for the fluid-wall test of every pair
-             ["repulsion", nc, False, "viscosity none repulsion 30 0.01", "xsph 0", steps]]
-    cost = variant(terms, a.reps)
-    for term in ("laminar", "artificial", "delta", "xsph", "cubic", "repulsion"):
-        metrics.append({"name": f"cost_{term}", "ours": 1.0 / cost[term], "peer": 1.0 / cost["base"],
-                        "unit": "steps/s (term on / off)"})
+             "repulsion": (plugin, "viscosity none repulsion 30 0.01", "xsph 0")}
+    nrounds = 2 if a.quick else 2 * a.reps
+    for term, spec in terms.items():
+        t_off, t_on = paired.rounds([base, spec], nrounds, nc, steps, timer="Loop")
+        gm, se, med = paired.summary([off / on for off, on in zip(t_off, t_on)])
+        metrics.append({"name": f"cost_{term}", "ours": steps / statistics.median(t_on),
+                        "peer": steps / statistics.median(t_off), "unit": "steps/s (term on / off, paired)",
+                        "paired_rounds": nrounds, "paired_geometric_mean": gm, "paired_standard_error_of_log": se})
 
     # scaling with particle count
     sizes = [22, 31] if a.quick else [22, 31, 46, 67, 100]

@@ -5,7 +5,8 @@ the cores swapped each round, so that both see the same load of a shared,
 noisy machine (back to back, the same build's pair time varied by 40 % here).
 
     tools/devenv run -- python3 bench/paired.py DIR_OLD DIR_NEW [--rounds 16]
-        [--steps 30] [--n 46] [--kk] [--pair-args "viscosity laminar 1e-6"] [--out DIR]
+        [--steps 30] [--n 46] [--kk] [--pair-args "viscosity laminar 1e-6"]
+        [--integ-args "xsph 0.5"] [--out DIR]
 
 DIR_OLD and DIR_NEW hold a sphlsmplugin.so each (e.g. a copy of build/plugin
 saved before a change).  Each run is a process of its own on one core
@@ -33,25 +34,59 @@ import common  # noqa: E402
 import fluid  # noqa: E402
 
 
-def worker(n, steps, kk, pair_args, log):
+def worker(n, steps, kk, pair_args, integ_args, log):
     from lammps import lammps
     lmp = lammps(cmdargs=common.lammps_args(kk) + ["-log", log])
-    lmp.commands_list(fluid.block(n, False, pair_args) + ["thermo 0", "run 0", f"run {steps}"])
+    lmp.commands_list(fluid.block(n, False, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
     lib = lmp.lib
     lmp.close()
     common.finalize(lib)
 
 
-def pair_time(log):
-    return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", Path(log).read_text(), re.M)[-1])
+def log_time(log, timer="Pair"):
+    """The Pair time (timer "Pair") or the loop time ("Loop") of a run's log."""
+    text = Path(log).read_text()
+    if timer == "Loop":
+        return float(re.findall(r"^Loop time of ([\d.eE+-]+)", text, re.M)[-1])
+    return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", text, re.M)[-1])
 
 
-def start(plugin_dir, core, a, log):
+def start(spec, core, n, steps, kk, log):
+    plugin_dir, pair_args, integ_args = spec
     env = dict(os.environ, LAMMPS_PLUGIN_PATH=str(Path(plugin_dir).resolve()), OMP_NUM_THREADS="1",
                OMP_PROC_BIND="false")
-    cmd = ["taskset", "-c", str(core), sys.executable, str(HERE), "--worker", log, "--n", str(a.n), "--steps",
-           str(a.steps), "--pair-args", a.pair_args] + (["--kk"] if a.kk else [])
+    cmd = ["taskset", "-c", str(core), sys.executable, str(HERE), "--worker", log, "--n", str(n), "--steps",
+           str(steps), "--pair-args", pair_args, "--integ-args", integ_args] + (["--kk"] if kk else [])
     return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def rounds(specs, nrounds, n, steps, kk=False, timer="Pair", report=None):
+    """Run two specs (plugin folder, pair_style arguments, fix sphlsm/integrate arguments) at the same time,
+    one per core, nrounds times, the cores swapped each round; returns their times ([first], [second])."""
+    if (os.cpu_count() or 1) < 2:
+        raise RuntimeError("paired runs need two cores")
+    times = ([], [])
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(nrounds):
+            cores = (0, 1) if k % 2 == 0 else (1, 0)
+            logs = [os.path.join(tmp, f"{w}{k}.log") for w in ("a", "b")]
+            procs = [start(sp, c, n, steps, kk, log) for sp, c, log in zip(specs, cores, logs)]
+            for p in procs:
+                err = p.communicate()[1]
+                if p.returncode != 0:
+                    raise RuntimeError(f"a paired run failed:\n{err[-2000:]}")
+            for w in (0, 1):
+                times[w].append(log_time(logs[w], timer))
+            if report:
+                report(k, cores, times[0][-1], times[1][-1])
+    return times
+
+
+def summary(ratios):
+    """Geometric mean of ratios, the standard error of their log, their median."""
+    logs = [math.log(r) for r in ratios]
+    se = statistics.stdev(logs) / math.sqrt(len(logs)) if len(logs) > 1 else float("nan")
+    return math.exp(statistics.fmean(logs)), se, statistics.median(ratios)
 
 
 def main():
@@ -63,11 +98,12 @@ def main():
     ap.add_argument("--n", type=int, default=46)
     ap.add_argument("--kk", action="store_true")
     ap.add_argument("--pair-args", default="viscosity laminar 1e-6")
+    ap.add_argument("--integ-args", default="xsph 0.5")
     ap.add_argument("--out")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
-        worker(a.n, a.steps, a.kk, a.pair_args, a.worker)
+        worker(a.n, a.steps, a.kk, a.pair_args, a.integ_args, a.worker)
         return 0
     if not a.old or not a.new:
         ap.error("give the two plugin folders, DIR_OLD DIR_NEW")
@@ -76,31 +112,21 @@ def main():
             ap.error(f"no sphlsmplugin.so in {d}")
     if (os.cpu_count() or 1) < 2:
         ap.error("paired runs need two cores")
-    ratios, times = [], {"old": [], "new": []}
-    with tempfile.TemporaryDirectory() as tmp:
-        for k in range(a.rounds):
-            cores = (0, 1) if k % 2 == 0 else (1, 0)    # old's core, new's core
-            logs = [os.path.join(tmp, f"{w}{k}.log") for w in ("old", "new")]
-            procs = [start(d, c, a, log) for d, c, log in zip((a.old, a.new), cores, logs)]
-            for p in procs:
-                err = p.communicate()[1]
-                if p.returncode != 0:
-                    raise RuntimeError(f"a paired run failed:\n{err[-2000:]}")
-            t_old, t_new = pair_time(logs[0]), pair_time(logs[1])
-            times["old"].append(t_old)
-            times["new"].append(t_new)
-            ratios.append(t_new / t_old)
-            print(f"round {k + 1}: old {t_old:.3f} s (core {cores[0]}), new {t_new:.3f} s (core {cores[1]}), "
-                  f"new / old {ratios[-1]:.3f}", flush=True)
-    logs_ = [math.log(r) for r in ratios]
-    mean = statistics.fmean(logs_)
-    se = statistics.stdev(logs_) / math.sqrt(len(logs_)) if len(logs_) > 1 else float("nan")
+
+    def report(k, cores, t_old, t_new):
+        print(f"round {k + 1}: old {t_old:.3f} s (core {cores[0]}), new {t_new:.3f} s (core {cores[1]}), "
+              f"new / old {t_new / t_old:.3f}", flush=True)
+
+    told, tnew = rounds([(a.old, a.pair_args, a.integ_args), (a.new, a.pair_args, a.integ_args)], a.rounds, a.n,
+                        a.steps, a.kk, report=report)
+    ratios = [b / o for o, b in zip(told, tnew)]
+    gm, se, med = summary(ratios)
     result = {"bench": "paired", "machine": common.machine(), "old": str(a.old), "new": str(a.new),
               "form": "kk, 1 thread" if a.kk else "plain, 1 rank", "block": f"{a.n}^3", "steps": a.steps,
-              "pair_args": a.pair_args, "pair_time_s": times, "new_over_old": ratios,
-              "geometric_mean": math.exp(mean), "standard_error_of_log": se, "median": statistics.median(ratios)}
-    print(f"new / old over {len(ratios)} rounds: geometric mean {math.exp(mean):.3f} (standard error of the log "
-          f"{se:.3f}), median {statistics.median(ratios):.3f}")
+              "pair_args": a.pair_args, "integ_args": a.integ_args, "pair_time_s": {"old": told, "new": tnew},
+              "new_over_old": ratios, "geometric_mean": gm, "standard_error_of_log": se, "median": med}
+    print(f"new / old over {len(ratios)} rounds: geometric mean {gm:.3f} (standard error of the log {se:.3f}), "
+          f"median {med:.3f}")
     if a.out:
         Path(a.out).mkdir(parents=True, exist_ok=True)
         (Path(a.out) / "paired.json").write_text(json.dumps(result, indent=2))
