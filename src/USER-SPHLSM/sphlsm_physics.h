@@ -27,9 +27,10 @@
 #include <type_traits>
 
 /// SPHLSM_AVX_ADD: on CPUs with AVX a half list's row of doubles or floats (not compensated) picks its
-/// neighbours in reach (sph_in_reach), stages their values (SPHScatter::load4, load8) and adds their shares
-/// to their sums (SPHScatter::add) by AVX vector code, four (floats: eight) neighbours at a time; elsewhere
-/// (and in GPU code) scalar loops do it, and the SIMD loop reads the neighbours' values from the packed array.
+/// neighbours in reach (sph_in_reach, four at a time), stages their values (SPHScatter::load4, load8) and adds
+/// their shares to their sums (SPHScatter::add) by AVX vector code, four (floats: eight) neighbours at a time;
+/// elsewhere (and in GPU code) scalar loops do it, and the SIMD loop reads the neighbours' values from the
+/// packed array.
 #if defined(__AVX__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__) && !defined(__SYCL_DEVICE_ONLY__)
 #define SPHLSM_AVX_ADD 1
 #include <immintrin.h>
