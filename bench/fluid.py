@@ -175,7 +175,7 @@ def main():
     nrounds = 2 if a.quick else 2 * a.reps
     for term, spec in terms.items():
         t_off, t_on = paired.rounds([base, spec], nrounds, nc, steps, timer="Loop")
-        gm, se, med = paired.summary([off / on for off, on in zip(t_off, t_on)])
+        gm, se, _ = paired.summary([off / on for off, on in zip(t_off, t_on)])
         metrics.append({"name": f"cost_{term}", "ours": steps / statistics.median(t_on),
                         "peer": steps / statistics.median(t_off), "unit": "steps/s (term on / off, paired)",
                         "paired_rounds": nrounds, "paired_geometric_mean": gm, "paired_standard_error_of_log": se})

@@ -45,10 +45,9 @@ def worker(n, steps, kk, pair_args, integ_args, log):
 
 def log_time(log, timer="Pair"):
     """The Pair time (timer "Pair") or the loop time ("Loop") of a run's log."""
-    text = Path(log).read_text()
     if timer == "Loop":
-        return float(re.findall(r"^Loop time of ([\d.eE+-]+)", text, re.M)[-1])
-    return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", text, re.M)[-1])
+        return fluid.loop_time(log)[0]
+    return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", Path(log).read_text(), re.M)[-1])
 
 
 def start(spec, core, n, steps, kk, log):

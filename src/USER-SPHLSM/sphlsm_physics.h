@@ -1122,12 +1122,12 @@ namespace phys {
 
     // neighbour jj (valid: jj < jnum; others add nothing: a half list's padding, read as it is, or in the
     // compensated loop the last neighbour again, loaded for every lane; a staged row ignores valid: load4
-    // put its padding beyond the support)
+    // or load8 put its padding beyond the support)
     const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
       const int j = STAGED ? 0 : neigh((HALF && !COMP) || valid ? jj : jnum - 1);
       const T delx = xi - value(jj, j, PK_X), dely = yi - value(jj, j, PK_X + 1), delz = zi - value(jj, j, PK_X + 2);
       const T rsq = delx * delx + dely * dely + delz * delz;
-      // staged: the role and the padding are in the staged position already (load4)
+      // staged: the role and the padding are in the staged position already (load4, load8)
       const T rj = STAGED && DIFF == DIFF_NONE && !REPEL ? T(0) : value(jj, j, PK_ROLE);
       const bool in = STAGED ? rsq < cut2 : valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
       const FluidParticle<T> b = {value(jj, j, PK_RHO), value(jj, j, PK_PRHO2), value(jj, j, PK_CS),
