@@ -7,13 +7,16 @@
 A periodic cubic block of n^3 fluid particles (dp = 0.01 m, n = 46: 97 336)
 with a small velocity field; support radius 3 dp for both (our h = 1.5 dp,
 the peer's h = 3 dp), fixed time step.  Each variant runs in its own process
-(one Kokkos configuration per process); medians of --reps runs.
+(one Kokkos configuration per process); medians of --reps runs.  Each rep runs
+the plain form and the peer on 2 ranks, then the /kk form on 2 threads, so that
+a rep's runs are minutes apart at most.
 
 Metrics (ratio = ours/peer, higher is better):
   pairs_per_s_plain_2ranks, pairs_per_s_kk_2threads: pair interactions per
     second counted as DualSPHysics does, (pairs within the support) x (force
     evaluations) / wall time; our symplectic step evaluates forces twice
-    (two LAMMPS steps), the peer's once per step;
+    (two LAMMPS steps), the peer's once per step; ratio_per_rep beside: our
+    rate over the peer's in each rep (the spread of a shared machine);
   pairs_per_s_*_float, *_kahan: the same with pair_style sphlsm/fluid
     precision float / kahan (the peer in double);
   particle_steps_per_s_*: particles x full time steps / wall time;
@@ -86,10 +89,32 @@ def worker(tasks, reps, kk, logdir):
     return out
 
 
+def variant_runs(tasks, reps, kk=False, ranks=1, threads=2):
+    """Time per step of each task: a list, one per rep."""
+    res = common.run_variant(HERE, [json.dumps(tasks), "--reps", str(reps)], kk, ranks, threads)
+    return {name: [t / s for t, s in runs] for name, runs in res.items()}
+
+
 def variant(tasks, reps, kk=False, ranks=1, threads=2):
     """Median time per step of each task."""
-    res = common.run_variant(HERE, [json.dumps(tasks), "--reps", str(reps)], kk, ranks, threads)
-    return {name: statistics.median(t / s for t, s in runs) for name, runs in res.items()}
+    return {name: statistics.median(runs) for name, runs in variant_runs(tasks, reps, kk, ranks, threads).items()}
+
+
+def interleaved(groups, reps):
+    """Groups of tasks (tasks, kk, ranks; names distinct over all groups) run once a rep each, in turn, a
+    process each: a rep's runs are minutes apart at most, so that ratios within a rep see one state of a
+    shared machine.  Returns each task's times per step, one per rep."""
+    out = {}
+    for _ in range(reps):
+        for tasks, kk, ranks in groups:
+            for name, runs in variant_runs(tasks, 1, kk, ranks).items():
+                out.setdefault(name, []).extend(runs)
+    return out
+
+
+def rep_ratios(ours, peer):
+    """Our rate over the peer's in each rep (times per step: peer / ours), in rep order."""
+    return [p / o for o, p in zip(ours, peer)]
 
 
 def pairs_within(n, cut=3 * DP):
@@ -134,16 +159,21 @@ def main():
     ours = [[f"ours{p}", n, False, f"viscosity laminar 1e-6{' precision ' + p[1:] if p else ''}", "xsph 0.5", steps]
             for p in ("", "_float", "_kahan")]
     main_tasks = ours + [["peer", n, True, "", "", steps]]
-    mpi = variant(main_tasks, a.reps, ranks=2)
-    kk = variant(ours, a.reps, kk=True)
+    # the plain form and the peer on 2 ranks, then the /kk form on 2 threads, in turn each rep
+    ours_kk = [[name + "_kk"] + rest for name, *rest in ours]
+    runs = interleaved([(main_tasks, False, 2), (ours_kk, True, 1)], a.reps)
+    mpi = {name: statistics.median(runs[name]) for name, *_ in main_tasks}
+    kk = {name: statistics.median(runs[name + "_kk"]) for name, *_ in ours}
     npairs, natoms = pairs_within(n), n ** 3
     metrics = []
     # per LAMMPS step: ours evaluates forces once (half a symplectic step), the peer once (a full step);
-    # the goal's metrics are the double ones, the float and compensated-float pair loops (precision) beside them
+    # the goal's metrics are the double ones, the float and compensated-float pair loops (precision) beside them.
+    # ratio: of the medians over the reps; ratio_per_rep: ours over the peer's run of the same rep
     for prec in ("", "_float", "_kahan"):
-        for label, res in (("plain_2ranks", mpi), ("kk_2threads", kk)):
+        for label, res, suffix in (("plain_2ranks", mpi, ""), ("kk_2threads", kk, "_kk")):
             metrics.append({"name": f"pairs_per_s_{label}{prec}", "ours": npairs / res["ours" + prec],
-                            "peer": npairs / mpi["peer"], "unit": "pair interactions/s"})
+                            "peer": npairs / mpi["peer"], "unit": "pair interactions/s",
+                            "ratio_per_rep": rep_ratios(runs["ours" + prec + suffix], runs["peer"])})
             if not prec:
                 metrics.append({"name": f"particle_steps_per_s_{label}", "ours": natoms / (2 * res["ours"]),
                                 "peer": natoms / mpi["peer"], "unit": "particle-steps/s"})

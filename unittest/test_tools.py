@@ -59,6 +59,13 @@ def test_fluid_bench_quick(tmp_path):
             "thread_efficiency_kk_1to2_threads", "pairs_per_s_kk_2threads_vs_plain_2ranks"} <= names
     for m in b["metrics"]:
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == pytest.approx(m["ours"] / m["peer"])
+    # one rep (quick): its ratio is the ratio of the medians
+    per_rep = {m["name"]: m["ratio_per_rep"] for m in b["metrics"] if "ratio_per_rep" in m}
+    assert set(per_rep) == {f"pairs_per_s_{f}{p}" for f in ("plain_2ranks", "kk_2threads")
+                            for p in ("", "_float", "_kahan")}
+    ratio = {m["name"]: m["ratio"] for m in b["metrics"]}
+    for name, r in per_rep.items():
+        assert len(r) == 1 and r[0] == pytest.approx(ratio[name], rel=1e-12)
     # a timing on a shared 2-core machine, 5 steps at 10 k and 30 k particles: only its sign is stable enough to
     # assert (the full benchmark measures the slope, 0.98); once 0.5 < slope was asserted and it read 0.25
     assert math.isfinite(b["scaling"]["slope"]) and b["scaling"]["slope"] > 0
