@@ -920,7 +920,10 @@ namespace phys {
     /// speed is read (artificial viscosity, delta-SPH).  A neighbour that does not interact with the row's
     /// particle (its role's entry of `interacts`, the row's particle's row of SPHPairTable::interacts, is 0)
     /// and the padding (jj >= jnum) are staged at x = xfar, beyond the support from the row's particle: the
-    /// SIMD loop then takes a pair as in reach when rsq < cut2, with no test of role or padding.
+    /// SIMD loop then takes a pair as in reach when rsq < cut2, with no test of role or padding.  Each
+    /// neighbour's line of sums (acc) is prefetched for writing, so that add4's stores to it, after the SIMD
+    /// loop, find it in the L1 cache (fluid bench block, Zen 2, paired, pair time: double 0.95 of the
+    /// build without, 56 rounds; float 0.96, /kk 1.00: doc/benchmarks.md).  load8 does the same.
     template <bool CS, class Neigh, class Packed>
     SPHLSM_INLINE void load4(int jnum, int jend, const Neigh neigh, const Packed pk,
                              const SPHRoleRow<double> interacts, double xfar) const
@@ -935,6 +938,7 @@ namespace phys {
           lo[k] = _mm256_loadu_pd(p);
           hi[k] = _mm256_loadu_pd(p + 4);
           b[k] = _mm256_loadu_pd(&pk(j, PK_CS));
+          __builtin_prefetch(acc + long(SPH_NACC) * j, 1, 3);    // its sums' line, for add4 (below)
         }
         sph_transpose4(b[0], b[1], b[2], b[3], c);        // sound speed, mass, role, pad
         if (CS) _mm256_storeu_pd(in + PK_CS * stride + jj, c[0]);
@@ -1001,6 +1005,7 @@ namespace phys {
           const int j = neigh(jj + k);
           a[k] = _mm256_loadu_ps(&pk(j, PK_X));
           b[k] = _mm_loadu_ps(&pk(j, PK_CS));
+          __builtin_prefetch(acc + long(SPH_NACC) * j, 1, 3);
         }
         for (int k = 0; k < 4; k++) m[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(b[k]), b[k + 4], 1);
         const __m256 u0 = _mm256_unpacklo_ps(m[0], m[1]), u1 = _mm256_unpackhi_ps(m[0], m[1]);
