@@ -9,7 +9,8 @@ with a small velocity field; support radius 3 dp for both (our h = 1.5 dp,
 the peer's h = 3 dp), fixed time step.  Each variant runs in its own process
 (one Kokkos configuration per process); medians of --reps runs.  Each rep runs
 the plain form and the peer on 2 ranks, then the /kk form on 2 threads, so that
-a rep's runs are minutes apart at most.
+a rep's runs are minutes apart at most; the double runs of both forms (the
+goal's metrics) are the two next to the peer's.
 
 Metrics (ratio = ours/peer, higher is better):
   pairs_per_s_plain_2ranks, pairs_per_s_kk_2threads: pair interactions per
@@ -158,8 +159,10 @@ def main():
     n, steps = a.n, a.steps
     ours = [[f"ours{p}", n, False, f"viscosity laminar 1e-6{' precision ' + p[1:] if p else ''}", "xsph 0.5", steps]
             for p in ("", "_float", "_kahan")]
-    main_tasks = ours + [["peer", n, True, "", "", steps]]
-    # the plain form and the peer on 2 ranks, then the /kk form on 2 threads, in turn each rep
+    # the plain form and the peer on 2 ranks, then the /kk form on 2 threads, in turn each rep; the goal's
+    # runs (double, plain and /kk) are the ones next to the peer's, so that a rep's ratios compare runs
+    # seconds apart: float, kahan, double, peer; then double, float, kahan with /kk
+    main_tasks = ours[1:] + [ours[0], ["peer", n, True, "", "", steps]]
     ours_kk = [[name + "_kk"] + rest for name, *rest in ours]
     runs = interleaved([(main_tasks, False, 2), (ours_kk, True, 1)], a.reps)
     mpi = {name: statistics.median(runs[name]) for name, *_ in main_tasks}
