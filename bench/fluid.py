@@ -23,6 +23,12 @@ Metrics (ratio = ours/peer, higher is better):
   particle_steps_per_s_*: particles x full time steps / wall time;
   pairs_per_s_kk_2threads_vs_plain_2ranks: our /kk form on 2 threads against
     our plain form on 2 ranks (peer = ours plain);
+  pairs_per_s_plain_1rank_paired: ours (plain, double) and the peer on 1 rank
+    each, both at once, one per core, the cores swapped each round
+    (bench/paired.py; ours --steps, the peer half as many, so that both run
+    about as long), 2 x --reps rounds: the codes' ratio with the machine's
+    drift between runs taken out; each round's ratio (ratio_per_round), their
+    geometric mean and its standard error beside;
   cost_*: our plain 1-rank rate (steps/s) with a term on against off, both runs at once, one per core,
     the cores swapped each round (bench/paired.py), medians of 2 x --reps rounds; the geometric mean of
     the rounds' ratios and its standard error beside;
@@ -183,6 +189,20 @@ def main():
     # our two forms against each other: /kk on 2 OpenMP threads against plain on 2 MPI ranks (the same pairs)
     metrics.append({"name": "pairs_per_s_kk_2threads_vs_plain_2ranks", "ours": npairs / kk["ours"],
                     "peer": npairs / mpi["ours"], "unit": "pair interactions/s (peer: our plain form)"})
+    plugin = os.environ.get("LAMMPS_PLUGIN_PATH", str(HERE.parents[1] / "build" / "plugin"))
+    nrounds = 2 if a.quick else 2 * a.reps
+
+    # ours and the peer at the same time, one per core (1 rank each): both see the same state of the machine
+    psteps = (steps, max(1, steps // 2))
+    t_ours, t_peer = paired.rounds([(plugin, ours[0][3], ours[0][4]), (None, "", "")], nrounds, n, psteps,
+                                   timer="Loop")
+    s_ours, s_peer = [t / psteps[0] for t in t_ours], [t / psteps[1] for t in t_peer]
+    per_round = [p / o for o, p in zip(s_ours, s_peer)]
+    gm, se, _ = paired.summary(per_round)
+    metrics.append({"name": "pairs_per_s_plain_1rank_paired", "ours": npairs / statistics.median(s_ours),
+                    "peer": npairs / statistics.median(s_peer), "unit": "pair interactions/s (1 rank each, at once)",
+                    "paired_rounds": nrounds, "ratio_per_round": per_round, "paired_geometric_mean": gm,
+                    "paired_standard_error_of_log": se})
 
     # parallel efficiency, the same block: speed-up from one rank to two (ours and the peer's), and of the /kk
     # form from one OpenMP thread to two (against the ideal 1)
@@ -196,7 +216,6 @@ def main():
     # cost of the optional terms: plain, 1 rank, loop time with the term on against off, measured in pairs
     # (both at once, one per core, swapped each round: bench/paired.py), so that both see the same load
     nc = max(12, n // 2)
-    plugin = os.environ.get("LAMMPS_PLUGIN_PATH", str(HERE.parents[1] / "build" / "plugin"))
     base = (plugin, "viscosity none", "xsph 0")
     terms = {"laminar": (plugin, "viscosity laminar 1e-6", "xsph 0"),
              "artificial": (plugin, "viscosity artificial 0.01", "xsph 0"),
@@ -205,7 +224,6 @@ def main():
              "cubic": (plugin, "viscosity none kernel cubic", "xsph 0"),
              # no walls in the block: what the fluid pays for the fluid-wall test of every pair
              "repulsion": (plugin, "viscosity none repulsion 30 0.01", "xsph 0")}
-    nrounds = 2 if a.quick else 2 * a.reps
     for term, spec in terms.items():
         t_off, t_on = paired.rounds([base, spec], nrounds, nc, steps, timer="Loop")
         gm, se, _ = paired.summary([off / on for off, on in zip(t_off, t_on)])

@@ -34,10 +34,10 @@ import common  # noqa: E402
 import fluid  # noqa: E402
 
 
-def worker(n, steps, kk, pair_args, integ_args, log):
+def worker(n, steps, kk, pair_args, integ_args, log, peer=False):
     from lammps import lammps
     lmp = lammps(cmdargs=common.lammps_args(kk) + ["-log", log])
-    lmp.commands_list(fluid.block(n, False, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
+    lmp.commands_list(fluid.block(n, peer, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
     lib = lmp.lib
     lmp.close()
     common.finalize(lib)
@@ -51,17 +51,22 @@ def log_time(log, timer="Pair"):
 
 
 def start(spec, core, n, steps, kk, log):
+    """spec: (plugin folder, pair_style arguments, fix sphlsm/integrate arguments); a plugin folder None runs
+    the peer (pair_style sph/taitwater + fix sph, plain form) instead."""
     plugin_dir, pair_args, integ_args = spec
-    env = dict(os.environ, LAMMPS_PLUGIN_PATH=str(Path(plugin_dir).resolve()), OMP_NUM_THREADS="1",
-               OMP_PROC_BIND="false")
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_PROC_BIND="false")
+    if plugin_dir is not None:
+        env["LAMMPS_PLUGIN_PATH"] = str(Path(plugin_dir).resolve())
     cmd = ["taskset", "-c", str(core), sys.executable, str(HERE), "--worker", log, "--n", str(n), "--steps",
-           str(steps), "--pair-args", pair_args, "--integ-args", integ_args] + (["--kk"] if kk else [])
+           str(steps), "--pair-args", pair_args, "--integ-args", integ_args]
+    cmd += ["--peer"] if plugin_dir is None else (["--kk"] if kk else [])
     return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
 def rounds(specs, nrounds, n, steps, kk=False, timer="Pair", report=None):
-    """Run two specs (plugin folder, pair_style arguments, fix sphlsm/integrate arguments) at the same time,
-    one per core, nrounds times, the cores swapped each round; returns their times ([first], [second])."""
+    """Run two specs (plugin folder, pair_style arguments, fix sphlsm/integrate arguments; start()) at the
+    same time, one per core, nrounds times, the cores swapped each round; returns their times ([first],
+    [second]).  steps: one number for both, or one for each spec."""
     if (os.cpu_count() or 1) < 2:
         raise RuntimeError("paired runs need two cores")
     times = ([], [])
@@ -69,7 +74,8 @@ def rounds(specs, nrounds, n, steps, kk=False, timer="Pair", report=None):
         for k in range(nrounds):
             cores = (0, 1) if k % 2 == 0 else (1, 0)
             logs = [os.path.join(tmp, f"{w}{k}.log") for w in ("a", "b")]
-            procs = [start(sp, c, n, steps, kk, log) for sp, c, log in zip(specs, cores, logs)]
+            nsteps = steps if isinstance(steps, (list, tuple)) else (steps, steps)
+            procs = [start(sp, c, n, ns, kk, log) for sp, c, ns, log in zip(specs, cores, nsteps, logs)]
             for p in procs:
                 err = p.communicate()[1]
                 if p.returncode != 0:
@@ -100,9 +106,10 @@ def main():
     ap.add_argument("--integ-args", default="xsph 0.5")
     ap.add_argument("--out")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--peer", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.worker:
-        worker(a.n, a.steps, a.kk, a.pair_args, a.integ_args, a.worker)
+        worker(a.n, a.steps, a.kk, a.pair_args, a.integ_args, a.worker, a.peer)
         return 0
     if not a.old or not a.new:
         ap.error("give the two plugin folders, DIR_OLD DIR_NEW")

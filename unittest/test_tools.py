@@ -56,7 +56,8 @@ def test_fluid_bench_quick(tmp_path):
     names = {m["name"] for m in b["metrics"]}
     assert {"pairs_per_s_plain_2ranks", "pairs_per_s_kk_2threads", "particle_steps_per_s_plain_2ranks",
             "cost_xsph", "cost_delta", "scaling_slope", "mpi_efficiency_1to2_ranks",
-            "thread_efficiency_kk_1to2_threads", "pairs_per_s_kk_2threads_vs_plain_2ranks"} <= names
+            "thread_efficiency_kk_1to2_threads", "pairs_per_s_kk_2threads_vs_plain_2ranks",
+            "pairs_per_s_plain_1rank_paired"} <= names
     for m in b["metrics"]:
         assert m["ours"] > 0 and m["peer"] > 0 and m["ratio"] == pytest.approx(m["ours"] / m["peer"])
     # one rep (quick): its ratio is the ratio of the medians
@@ -66,6 +67,10 @@ def test_fluid_bench_quick(tmp_path):
     ratio = {m["name"]: m["ratio"] for m in b["metrics"]}
     for name, r in per_rep.items():
         assert len(r) == 1 and r[0] == pytest.approx(ratio[name], rel=1e-12)
+    # ours and the peer at once, one per core: a ratio a round (peer's time per step / ours), their geometric mean
+    pr = next(m for m in b["metrics"] if m["name"] == "pairs_per_s_plain_1rank_paired")
+    assert pr["paired_rounds"] == len(pr["ratio_per_round"]) == 2 and min(pr["ratio_per_round"]) > 0
+    assert pr["paired_geometric_mean"] == pytest.approx(math.prod(pr["ratio_per_round"]) ** 0.5, rel=1e-12)
     # a timing on a shared 2-core machine, 5 steps at 10 k and 30 k particles: only its sign is stable enough to
     # assert (the full benchmark measures the slope, 0.98); once 0.5 < slope was asserted and it read 0.25
     assert math.isfinite(b["scaling"]["slope"]) and b["scaling"]["slope"] > 0
