@@ -70,11 +70,11 @@ def rounds(specs, nrounds, n, steps, kk=False, timer="Pair", report=None):
     if (os.cpu_count() or 1) < 2:
         raise RuntimeError("paired runs need two cores")
     times = ([], [])
+    nsteps = steps if isinstance(steps, (list, tuple)) else (steps, steps)
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(nrounds):
             cores = (0, 1) if k % 2 == 0 else (1, 0)
             logs = [os.path.join(tmp, f"{w}{k}.log") for w in ("a", "b")]
-            nsteps = steps if isinstance(steps, (list, tuple)) else (steps, steps)
             procs = [start(sp, c, n, ns, kk, log) for sp, c, ns, log in zip(specs, cores, nsteps, logs)]
             for p in procs:
                 err = p.communicate()[1]
