@@ -63,12 +63,16 @@ def start(spec, core, n, steps, kk, log):
     return subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
+class TooFewCores(RuntimeError):
+    """rounds() on a machine with fewer than two cores."""
+
+
 def rounds(specs, nrounds, n, steps, kk=False, timer="Pair", report=None):
     """Run two specs (plugin folder, pair_style arguments, fix sphlsm/integrate arguments; start()) at the
     same time, one per core, nrounds times, the cores swapped each round; returns their times ([first],
     [second]).  steps: one number for both, or one for each spec."""
     if (os.cpu_count() or 1) < 2:
-        raise RuntimeError("paired runs need two cores")
+        raise TooFewCores("paired runs need two cores")
     times = ([], [])
     nsteps = steps if isinstance(steps, (list, tuple)) else (steps, steps)
     with tempfile.TemporaryDirectory() as tmp:
@@ -116,15 +120,16 @@ def main():
     for d in (a.old, a.new):
         if not (Path(d) / "sphlsmplugin.so").exists():
             ap.error(f"no sphlsmplugin.so in {d}")
-    if (os.cpu_count() or 1) < 2:
-        ap.error("paired runs need two cores")
 
     def report(k, cores, t_old, t_new):
         print(f"round {k + 1}: old {t_old:.3f} s (core {cores[0]}), new {t_new:.3f} s (core {cores[1]}), "
               f"new / old {t_new / t_old:.3f}", flush=True)
 
-    told, tnew = rounds([(a.old, a.pair_args, a.integ_args), (a.new, a.pair_args, a.integ_args)], a.rounds, a.n,
-                        a.steps, a.kk, report=report)
+    try:
+        told, tnew = rounds([(a.old, a.pair_args, a.integ_args), (a.new, a.pair_args, a.integ_args)], a.rounds,
+                            a.n, a.steps, a.kk, report=report)
+    except TooFewCores as e:
+        ap.error(str(e))
     ratios = [b / o for o, b in zip(told, tnew)]
     gm, se, med = summary(ratios)
     result = {"bench": "paired", "machine": common.machine(), "old": str(a.old), "new": str(a.new),
