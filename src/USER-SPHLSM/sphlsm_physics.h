@@ -51,6 +51,14 @@
 #else
 #define SPHLSM_ALWAYS_INLINE
 #endif
+/// SPHLSM_FORCEINLINE: a function that a SIMD loop calls, inlined whatever its size, as a lambda with
+/// SPHLSM_ALWAYS_INLINE is (a call in the loop keeps it scalar).  GCC inlines sph_fluid_pair anyway; Clang 19
+/// left it out of line in the variants with delta-SPH or the repulsion (doc/benchmarks.md, 2026-12-18).
+#ifdef LMP_KOKKOS
+#define SPHLSM_FORCEINLINE KOKKOS_FORCEINLINE_FUNCTION
+#else
+#define SPHLSM_FORCEINLINE inline SPHLSM_ALWAYS_INLINE
+#endif
 /// SPHLSM_UNROLL: unroll the short loop that follows completely (inside a SIMD loop).
 #if defined(__clang__) || defined(__CUDACC__)
 #define SPHLSM_UNROLL _Pragma("unroll")
@@ -556,9 +564,9 @@ namespace phys {
   /// prm.viscosity, prm.diffusion, prm.xsph and prm.repulsion: a term a scene
   /// does not use is not in its loop.
   template <class T, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL = 0>
-  SPHLSM_INLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
-                                               const FluidParticle<T> &b, T delx, T dely, T delz, T rsq,
-                                               bool diffuse = true, bool repel = false)
+  SPHLSM_FORCEINLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
+                                                    const FluidParticle<T> &b, T delx, T dely, T delz, T rsq,
+                                                    bool diffuse = true, bool repel = false)
   {
     const T r = sqrt(rsq);
     const auto k = sph_kernel_q<T, KERNEL>(r * prm.hinv, prm.norm, prm.hinv);
@@ -867,7 +875,7 @@ namespace phys {
   template <class V, class T>
   SPHLSM_INLINE V sph_staged_x(V x, V role, V lane, const SPHRoleRow<T> interacts, T jnum, T xfar)
   {
-    return (sph_role_pick(interacts, role) > T(0.5)) & (lane < jnum - T(0.5)) ? x : sph_splat<V>(xfar);
+    return ((sph_role_pick(interacts, role) > T(0.5)) & (lane < jnum - T(0.5))) ? x : sph_splat<V>(xfar);
   }
   struct SPHScatter {
     double *acc, *vhalf;
