@@ -53,7 +53,8 @@
 #endif
 /// SPHLSM_FORCEINLINE: a function that a SIMD loop calls, inlined whatever its size, as a lambda with
 /// SPHLSM_ALWAYS_INLINE is (a call in the loop keeps it scalar).  GCC inlines sph_fluid_pair anyway; Clang 19
-/// left it out of line in the variants with delta-SPH or the repulsion (doc/benchmarks.md, 2026-12-18).
+/// left it out of line in half rows with the repulsion, and with the cubic kernel and delta-SPH or artificial
+/// viscosity and XSPH (doc/benchmarks.md, 2026-12-18).
 #ifdef LMP_KOKKOS
 #define SPHLSM_FORCEINLINE KOKKOS_FORCEINLINE_FUNCTION
 #else
