@@ -58,6 +58,10 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL>, const int &, EV_FLOAT &) const;
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
+  // public: they launch device lambdas (CUDA forbids extended lambdas in protected or private members)
+  void build_rows();
+  void compute_paper_kk(EV_FLOAT &);
+  void compute_cells_kk(EV_FLOAT &);
 
  protected:
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
@@ -109,11 +113,8 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   int eflag_global_on, eflag_atom_on, vflag_global_on, vflag_atom_on;
 
   void grow_cosine_sum(int) override;
-  void build_rows();
   void upload_tables();
   void upload_cells();
-  void compute_paper_kk(EV_FLOAT &);
-  void compute_cells_kk(EV_FLOAT &);
   template <int PREC> void launch_paper(EV_FLOAT &);
   template <int PREC> void launch_cells(EV_FLOAT &);
   template <int DIM, int PREC> void launch_cell_force(EV_FLOAT &);

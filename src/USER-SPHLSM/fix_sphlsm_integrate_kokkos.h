@@ -32,11 +32,7 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   FixSPHLSMIntegrateKokkos(class LAMMPS *, int, char **);
   void init() override;
   void setup(int) override;
-
- protected:
-  PairSPHLSMFluidKokkos<DeviceType> *kpair;
-  void predictor() override;
-  void corrector() override;
+  // public: they launch device lambdas (CUDA forbids extended lambdas in protected or private members)
   void compute_dt_fluid(double &dt_force, double &dt_acoustic) override;
   template <int PHASE> void advance_kk();
   void sub_save() override;
@@ -46,6 +42,11 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void sub_drift(double, int) override;
   void sub_restore() override;
   void zero_forces() override;
+
+ protected:
+  PairSPHLSMFluidKokkos<DeviceType> *kpair;
+  void predictor() override;
+  void corrector() override;
   Kokkos::View<double *[3], DeviceType> d_fsave, d_fslow;
   Kokkos::View<int *, DeviceType> d_sublist;    // owned atoms that take the sub-steps, nsublist of them
   int nsublist = 0;

@@ -37,12 +37,13 @@ template <class DeviceType> class FixSPHLSMInterfaceKokkos : public FixSPHLSMInt
   void unpack_forward_comm_kokkos(int, int, DAT::tdual_double_1d &) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  // public: they launch device lambdas (CUDA forbids extended lambdas in protected or private members)
+  void reassign() override;
+  void count() override;
 
  protected:
   PairSPHLSMFluidKokkos<DeviceType> *kpair;
   Kokkos::View<int *, DeviceType> d_to_sphlsm, d_to_lsm, d_near;
-  void reassign() override;
-  void count() override;
   void sync_host_for_check() override;
 };
 
