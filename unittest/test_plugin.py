@@ -67,7 +67,7 @@ def test_pair_loop_vectorised():
     (packed square roots) when the plugin is built for an AVX2 or AVX-512 CPU (SPHLSM_NATIVE, the default),
     and on an AVX-512 CPU every one that reads the packed array gathers by vector gathers (on AVX2 GCC
     emulates them; a half row, not compensated, reads its neighbours' values from the stage,
-    SPHScatter::load4 for doubles, load8 for floats).
+    sph_stage_load4 for doubles, load8 for floats, sphlsm_row_x86.h).
     The float ones once stayed scalar on AVX2 (64-bit offsets: sph_packed_index, the /kk form's neighbour
     stride).  A change that
     stops GCC from vectorising a variant passes every other test and only costs time: a shift of a bit mask
@@ -95,7 +95,7 @@ def test_pair_loop_vectorised():
     scalar = [n for n, g in sqrts.items() if g == 0]
     assert not scalar, f"{len(scalar)} of {len(sqrts)} variants not vectorised, e.g. {scalar[0][:300]}"
     # with AVX-512 the loops that read the packed array gather by hardware; a half row of doubles or floats
-    # (not compensated) reads the stage (SPHScatter::load4, load8), not the packed array
+    # (not compensated) reads the stage (sph_stage_load4, load8), not the packed array
     staged = [n for n in sqrts if ("SPHVariant<double, false" in n or "SPHVariant<float, false" in n)
               and "SPHScatter" in n]
     assert staged, "no staged half row among the variants"

@@ -8,10 +8,13 @@
    DualSPHysics): Wendland or cubic-spline kernel, Tait equation of state,
    laminar (Lo & Shao) or artificial (Monaghan) viscosity, continuity with
    optional delta-SPH diffusion, XSPH sums, and DualSPHysics' dynamic
-   boundary particles.  Formulas: sphlsm_physics.h.
+   boundary particles.  Formulas: sphlsm_physics.h; the pair loop: sphlsm_row.h.
 ------------------------------------------------------------------------- */
 
 #include "pair_sphlsm_fluid.h"
+
+#include "sphlsm_dispatch.h"
+#include "sphlsm_row.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -35,7 +38,8 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), nmax(0), packed(nullptr), packed_f(nullptr)
+    irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr), near(nullptr),
+    nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0, phys::PREC_DOUBLE};
@@ -75,6 +79,9 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
   memory->destroy(acc);
   memory->destroy(packed);
   memory->destroy(packed_f);
+  memory->destroy(stage);
+  memory->destroy(stage_f);
+  memory->destroy(near);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -131,7 +138,7 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
       if (roles[atom->type[i]] == phys::ROLE_SOLID) pack_atom(i);
   }
 
-  phys::sph_dispatch(params, [&](auto variant) {
+  phys::sph_dispatch<phys::SPH_HOST_TERMS>(params, [&](auto variant) {
     using Var = decltype(variant);
     if (half_list) {
       if (vflag_either) compute_pairs<Var, 1, 1>();
@@ -177,11 +184,16 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
   if (HALF)
     for (int ii = 0; ii < inum; ii++) longest = numneigh[ilist[ii]] > longest ? numneigh[ilist[ii]] : longest;
   const long stride = HALF ? phys::sph_stage_stride(longest + SPHLSM_LANES(T)) : 0;
-  if (stage.size() < size_t(phys::SPH_NSTAGE * stride)) stage.resize(phys::SPH_NSTAGE * stride);
-  if (std::is_same_v<T, float> && stage_f.size() < size_t(phys::SPH_NSTAGE * stride))
-    stage_f.resize(phys::SPH_NSTAGE * stride);
-  if (near.size() < size_t(stride)) near.resize(stride);
-  const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage.data(), stride, stage_f.data()};
+  if (stride > nstage) {
+    nstage = stride;
+    memory->destroy(stage);
+    memory->destroy(stage_f);
+    memory->destroy(near);
+    memory->create(stage, phys::SPH_NSTAGE * nstage, "pair:stage");
+    memory->create(stage_f, phys::SPH_NSTAGE * nstage, "pair:stage_f");
+    memory->create(near, nstage, "pair:near");
+  }
+  const phys::SPHScatter scatter = {acc, VIRIAL ? &vhalf[0][0] : nullptr, stage, stride, stage_f};
   const T cut2 = T(4) * prm.h * prm.h;
 
   for (int ii = 0; ii < inum; ii++) {
@@ -191,8 +203,8 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
     const auto listed = [all](int jj) { return all[jj] & NEIGHMASK; };
     phys::FluidRowSums r;
     if constexpr (HALF) {
-      const int jnum = phys::sph_in_reach(i, numneigh[i], listed, packed_value, cut2, near.data());
-      const int *const jlist = near.data();
+      const int jnum = phys::sph_in_reach(i, numneigh[i], listed, packed_value, cut2, near);
+      const int *const jlist = near;
       r = phys::sph_fluid_row<Var, VIRIAL>(prm, table, i, jnum, [jlist](int jj) { return jlist[jj]; }, packed_value,
                                            scatter);
     } else

@@ -17,7 +17,6 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 
 #include <string>
 #include <type_traits>
-#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -88,9 +87,13 @@ class PairSPHLSMFluid : public Pair {
   class NeighList *full_list;    // interface extrapolate's full list (`list` itself with neigh full)
   double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
   double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
-  std::vector<double> stage;     // neigh half: a row's neighbours' shares (phys::SPHScatter)
-  std::vector<float> stage_f;    // neigh half, precision float: the same in float (a staged row's)
-  std::vector<int> near;         // neigh half: a row's neighbours in reach (phys::sph_in_reach)
+  // neigh half: a row's neighbours' shares (phys::SPHScatter; in float too: a staged row of floats') and its
+  // neighbours in reach (phys::sph_in_reach), for rows of up to nstage values.  Raw arrays, not vectors: the
+  // /kk form's kernels copy the style
+  double *stage;
+  float *stage_f;
+  int *near;
+  long nstage;
   int nmax;
   // per atom: what the pair loop reads (phys::sph_pack), in the loop's arithmetic (eos_all)
   double *packed;

@@ -23,8 +23,29 @@
 #include "neigh_request.h"
 #include "neighbor.h"
 
+#include "sphlsm_dispatch.h"
+#include "sphlsm_row.h"
+
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
+
+/* ----------------------------------------------------------------------
+   neighbour jj of atom i in a Kokkos neighbour list: on CPUs the list is
+   LayoutRight (a row is contiguous); on a GPU LayoutLeft, entry jj lies jj
+   times the list's atoms further on, an offset past 2^31 for about 14 M
+   atoms at 150 neighbours: 64-bit
+------------------------------------------------------------------------- */
+
+template <class NeighView> KOKKOS_INLINE_FUNCTION auto neighbour_row(const NeighView &list, int i)
+{
+  const int *const row = &list(i, 0);
+  if constexpr (std::is_same_v<typename NeighView::array_layout, Kokkos::LayoutRight>)
+    return [row](int jj) { return row[jj] & NEIGHMASK; };
+  else {
+    const size_t stride = list.stride(1);
+    return [row, stride](int jj) { return row[size_t(jj) * stride] & NEIGHMASK; };
+  }
+}
 
 /* ---------------------------------------------------------------------- */
 
@@ -85,7 +106,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
   init_checks();
   // neigh half on a host space (blocks of rows, one per thread); on a GPU, and with neigh full, a full list
   // (every particle sums its own neighbours); interface extrapolate sums over every neighbour: a full list too
-  half_kk = half_list && execution_space != Device;
+  half_kk = HOST_KERNELS && half_list;
   const bool host = std::is_same_v<DeviceType, LMPHostType> && !std::is_same_v<DeviceType, LMPDeviceType>;
   const bool device = std::is_same_v<DeviceType, LMPDeviceType>;
   auto request = neighbor->add_request(this, half_kk ? NeighConst::REQ_DEFAULT : NeighConst::REQ_FULL);
@@ -209,19 +230,25 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     if (params.precision == phys::PREC_FLOAT && (long) d_stage_f.extent(0) < nchunk * phys::SPH_NSTAGE * chunk_stride)
       d_stage_f = decltype(d_stage_f)("sphlsm/fluid:stage_f", nchunk * phys::SPH_NSTAGE * chunk_stride);
   }
-  phys::sph_dispatch(params, [&](auto variant) {
+  // a GPU's kernels take the optional terms at run time (phys::SPH_DEVICE_TERMS), and have no half-list form
+  constexpr int TERMS = HOST_KERNELS ? phys::SPH_HOST_TERMS : phys::SPH_DEVICE_TERMS;
+  phys::sph_dispatch<TERMS>(params, [&](auto variant) {
     using Var = decltype(variant);
-    if (half_kk) {
-      if (vflag_either)
-        Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 1>>(0, nchunk), *this);
-      else
-        Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 0>>(0, nchunk), *this);
-    } else if (evflag)
+    if constexpr (HOST_KERNELS)
+      if (half_kk) {
+        if (vflag_either)
+          Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 1>>(0, nchunk), *this);
+        else
+          Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForceHalf<Var, 0>>(0, nchunk), *this);
+        return;
+      }
+    if (evflag)
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 1>>(0, inum), *this, ev);
     else
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidForce<Var, 0>>(0, inum), *this, ev);
   });
-  if (half_kk) Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidSumChunks>(0, nall), *this, ev);
+  if constexpr (HOST_KERNELS)
+    if (half_kk) Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidSumChunks>(0, nall), *this, ev);
   copymode = 0;
 
   if (vflag_global)
@@ -300,9 +327,7 @@ template <class T>
 KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_density(int i, const TypeProps &p,
                                                                                      double rho_old) const
 {
-  const int *const nb = &d_fneighbors(i, 0);
-  const int nstride = d_fneighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
-  const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
+  const auto neighbour = neighbour_row(d_fneighbors, i);
   const T *const pk = packed_as<T>();
   const phys::sph_index_t<T> np = npacked;
   const phys::SPHPackedView<T> packed_value = {pk, np};
@@ -330,9 +355,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   using T = typename Var::real;
   const int i = d_ilist(ii);
   phys::FluidRowSums r = {{0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0}, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-  const int *const nb = &d_neighbors(i, 0);    // i's row, whatever the layout (stride 1 on CPUs)
-  const int nstride = d_neighbors.stride(1);    // int: a float loop cannot gather at 64-bit offsets (AVX2)
-  const auto neighbour = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
+  const auto neighbour = neighbour_row(d_neighbors, i);
   const T *const pk = packed_as<T>();    // raw pointers, as the plain form: the loop vectorises better
   const phys::sph_index_t<T> np = npacked;
   const phys::SPHPackedView<T> packed_value = {pk, np};
@@ -385,14 +408,11 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const phys::SPHScatter scatter = {acc, vh, d_stage.data() + c * phys::SPH_NSTAGE * chunk_stride, chunk_stride,
                                     stage_f};
   const T cut2 = T(4) * prm.h * prm.h;
-  const int nstride = d_neighbors.stride(1);
   const int end = (c + 1) * chunk_rows < inum_kk ? (c + 1) * chunk_rows : inum_kk;
   for (int ii = c * chunk_rows; ii < end; ii++) {
     const int i = d_ilist(ii);
     if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
-    const int *const nb = &d_neighbors(i, 0);
-    const auto listed = [nb, nstride](int jj) { return nb[jj * nstride] & NEIGHMASK; };
-    const int jnum = phys::sph_in_reach(i, int(d_numneigh(i)), listed, packed_value, cut2, near);
+    const int jnum = phys::sph_in_reach(i, int(d_numneigh(i)), neighbour_row(d_neighbors, i), packed_value, cut2, near);
     const phys::FluidRowSums r = phys::sph_fluid_row<Var, VIRIAL>(prm, table_as<T>(), i, jnum,
                                                                  [near](int jj) { return near[jj]; }, packed_value,
                                                                  scatter);

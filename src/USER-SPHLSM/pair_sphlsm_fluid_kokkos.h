@@ -48,6 +48,8 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typedef DeviceType device_type;
   typedef ArrayTypes<DeviceType> AT;
   typedef EV_FLOAT value_type;
+  // the half-list form and the CPU variants of the pair loop: host execution spaces only
+  static constexpr bool HOST_KERNELS = ExecutionSpaceFromDevice<DeviceType>::space != Device;
 
   struct TypeProps {
     double rho0, c0, gamma, mass_scale, fixed_mass, rho_floor;

@@ -6,11 +6,15 @@
 ------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   Every formula of SPH-LSM, callable from plain loops and Kokkos kernels.
-   Stateless free functions, templated on the scalar type, no neighbour
-   loops, no LAMMPS includes.  Equation numbers refer to the SPH-LSM paper
-   of the 9th SPHERIC workshop (Paris, June 2014), below "the seed";
-   doc/sphlsm_model.rst documents every reading of its garbled equations.
+   Every formula of SPH-LSM, callable from plain loops and Kokkos kernels
+   on CPUs and GPUs.  Stateless free functions, templated on the scalar
+   type, no neighbour loops, no LAMMPS includes, nothing a device compiler
+   cannot compile.  The pair loop over a particle's neighbours is
+   sphlsm_row.h (with its host-only x86 part, sphlsm_row_x86.h), its
+   compiled variants sphlsm_dispatch.h.  Equation numbers refer to the
+   SPH-LSM paper of the 9th SPHERIC workshop (Paris, June 2014), below
+   "the seed"; doc/sphlsm_model.rst documents every reading of its
+   garbled equations.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SPHLSM_PHYSICS_H
@@ -18,6 +22,7 @@
 
 #ifdef LMP_KOKKOS
 #include <Kokkos_Macros.hpp>
+#include <Kokkos_MathematicalFunctions.hpp>
 #define SPHLSM_INLINE KOKKOS_INLINE_FUNCTION
 #else
 #define SPHLSM_INLINE inline
@@ -26,25 +31,17 @@
 #include <cmath>
 #include <type_traits>
 
-/// SPHLSM_AVX_ADD: on CPUs with AVX a half list's row of doubles or floats (not compensated) picks its
-/// neighbours in reach (sph_in_reach, four at a time), stages their values (SPHScatter::load4, load8) and adds
-/// their shares to their sums (SPHScatter::add) by AVX vector code, four (floats: eight) neighbours at a time;
-/// elsewhere (and in GPU code) scalar loops do it, and the SIMD loop reads the neighbours' values from the
-/// packed array.
-#if defined(__AVX__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__) && !defined(__SYCL_DEVICE_ONLY__)
-#define SPHLSM_AVX_ADD 1
-#include <immintrin.h>
+/// SPHLSM_DEVICE_PASS: this is the device pass of a GPU compiler (the code being compiled runs on the GPU);
+/// SPHLSM_DEVICE_COMPILER: a GPU compiler (nvcc, hipcc, a SYCL compiler) compiles this file, either pass.
+/// Code for the device's pass only keys on the first; what a GPU compiler must not see at all (x86
+/// intrinsics, GCC vector extensions: sphlsm_row_x86.h) on the second.
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
+#define SPHLSM_DEVICE_PASS 1
+#endif
+#if defined(__CUDACC__) || defined(__HIPCC__) || defined(SYCL_LANGUAGE_VERSION)
+#define SPHLSM_DEVICE_COMPILER 1
 #endif
 
-/// SPHLSM_SIMD(clauses): `#pragma omp simd clauses` before a pair loop on CPUs
-/// (the loops are branch-free for it; -fopenmp-simd enables it); nothing in
-/// GPU code, where one thread takes one particle.
-#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
-#define SPHLSM_SIMD(clauses)
-#else
-#define SPHLSM_PRAGMA(x) _Pragma(#x)
-#define SPHLSM_SIMD(clauses) SPHLSM_PRAGMA(omp simd clauses)
-#endif
 /// SPHLSM_ALWAYS_INLINE: on a lambda, inline it whatever its size (one in a SIMD loop must be).
 #if defined(__GNUC__) || defined(__clang__)
 #define SPHLSM_ALWAYS_INLINE __attribute__((always_inline))
@@ -54,23 +51,23 @@
 /// SPHLSM_FORCEINLINE: a function that a SIMD loop calls, inlined whatever its size, as a lambda with
 /// SPHLSM_ALWAYS_INLINE is (a call in the loop keeps it scalar).  GCC inlines sph_fluid_pair anyway; Clang 19
 /// left it out of line in half rows with the repulsion, and with the cubic kernel and delta-SPH or artificial
-/// viscosity and XSPH (doc/benchmarks.md, 2026-12-18).
+/// viscosity and XSPH (doc/benchmarks.md).
 #ifdef LMP_KOKKOS
 #define SPHLSM_FORCEINLINE KOKKOS_FORCEINLINE_FUNCTION
 #else
 #define SPHLSM_FORCEINLINE inline SPHLSM_ALWAYS_INLINE
 #endif
-/// SPHLSM_UNROLL: unroll the short loop that follows completely (inside a SIMD loop).
-#if defined(__clang__) || defined(__CUDACC__)
-#define SPHLSM_UNROLL _Pragma("unroll")
-#elif defined(__GNUC__)
-#define SPHLSM_UNROLL _Pragma("GCC unroll 16")
-#else
-#define SPHLSM_UNROLL
-#endif
 
 namespace SPHLSM_NS {
 namespace phys {
+
+  /// The mathematical functions of the formulas: Kokkos' where the plugin has Kokkos (callable on every
+  /// device; on CPUs the same inline calls as std's), else std's.
+#ifdef LMP_KOKKOS
+  namespace math = Kokkos;
+#else
+  namespace math = std;
+#endif
 
   template <class T> struct Vec3 {
     T x, y, z;
@@ -83,7 +80,7 @@ namespace phys {
   {
     if (COMPENSATED) {
       const T t = s + v;
-      c += (fabs(s) >= fabs(v)) ? (s - t) + v : (v - t) + s;
+      c += (math::fabs(s) >= math::fabs(v)) ? (s - t) + v : (v - t) + s;
       s = t;
     } else
       s += v;
@@ -143,7 +140,7 @@ namespace phys {
   /// b = zeta * 2 sqrt(k m / 2).  (Our definition: the seed gives none.)
   template <class T> SPHLSM_INLINE T lsm_b_initial(T zeta, T k_initial, T m_ref)
   {
-    return zeta * T(2) * sqrt(k_initial * m_ref / T(2));
+    return zeta * T(2) * math::sqrt(k_initial * m_ref / T(2));
   }
 
   /* ======================================================================
@@ -155,7 +152,7 @@ namespace phys {
   template <class T> SPHLSM_INLINE Vec3<T> lsm_abs_cosines(T delx, T dely, T delz, T r)
   {
     const T rinv = r > T(0) ? T(1) / r : T(0);
-    const T cx = fabs(delx) * rinv, cy = fabs(dely) * rinv, cz = fabs(delz) * rinv;
+    const T cx = math::fabs(delx) * rinv, cy = math::fabs(dely) * rinv, cz = math::fabs(delz) * rinv;
     return {cx < T(1) ? cx : T(1), cy < T(1) ? cy : T(1), cz < T(1) ? cz : T(1)};
   }
 
@@ -266,7 +263,7 @@ namespace phys {
         const int nbits = (diff & 1) + ((diff >> 1) & 1) + ((diff >> 2) & 1);
         if (nbits > 2) continue;
         const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
-        rr[p] = sqrt(dx * dx + dy * dy + dz * dz);
+        rr[p] = math::sqrt(dx * dx + dy * dy + dz * dz);
         if (VOL && nbits == 1) theta += rr[p] - L;
       }
     T fvol = T(0);    // tension along every axial edge
@@ -310,8 +307,8 @@ namespace phys {
   /// 2 |K_v| in 2-D).  With K_v = 0 it is the paper's per-connection k.
   template <class T> SPHLSM_INLINE T lsm_cell_stiffness_bound(const CellConstants<T> &c, T L, int dim)
   {
-    if (dim == 3) return T(4) * c.k_axial + fabs(c.k_vol) * L / T(4);
-    return T(2) * c.k_axial + T(2) * fabs(c.k_vol) / T(3);
+    if (dim == 3) return T(4) * c.k_axial + math::fabs(c.k_vol) * L / T(4);
+    return T(2) * c.k_axial + T(2) * math::fabs(c.k_vol) / T(3);
   }
 
 
@@ -371,7 +368,7 @@ namespace phys {
       const T q3 = q * q * q;
       qg = q3 * q3 * q;
     } else
-      qg = pow(q, gamma);
+      qg = math::pow(q, gamma);
     return c0 * c0 * rho0 / gamma * (qg - T(1));
   }
 
@@ -379,7 +376,7 @@ namespace phys {
   template <class T> SPHLSM_INLINE T tait_sound_speed(T rho, T rho0, T c0, T gamma)
   {
     const T q = rho / rho0;
-    return gamma == T(7) ? c0 * q * q * q : c0 * pow(q, T(0.5) * (gamma - T(1)));
+    return gamma == T(7) ? c0 * q * q * q : c0 * math::pow(q, T(0.5) * (gamma - T(1)));
   }
 
   /// What an atom type is to the SPH pair: nothing (an LSM particle, say), fluid,
@@ -463,26 +460,6 @@ namespace phys {
     return {r[0], r[1], r[2], r[3]};
   }
 
-  /// Entry `role` (0 to SPH_NROLES - 1, held as a T) of a row: three compares and selects of values in
-  /// registers (vector masks in a SIMD loop, no gather).  With the one division of sph_fluid_pair, measured
-  /// on the fluid bench's block (1 rank, 40 steps, pair time): 2.94 s indexed (a gather), 2.69 s so.  (A
-  /// select between values loaded from memory, or a shift of a bit mask, stopped GCC 14 from vectorising
-  /// the loop: unittest/test_plugin.py::test_pair_loop_vectorised checks for vector gathers.)
-  /// V: T, or a vector of T (GCC vector extensions: SPHScatter::load4 and load8 pick for four or eight
-  /// neighbours at once; sph_splat broadcasts the row's entries).
-  template <class V, class T> SPHLSM_INLINE V sph_splat(T x)
-  {
-    if constexpr (std::is_arithmetic_v<V>) return x;
-    else return V{} + x;
-  }
-  template <class T, class V> SPHLSM_INLINE V sph_role_pick(const SPHRoleRow<T> row, V role)
-  {
-    return role < T(0.5)   ? sph_splat<V>(row.e0)
-           : role < T(1.5) ? sph_splat<V>(row.e1)
-           : role < T(2.5) ? sph_splat<V>(row.e2)
-                           : sph_splat<V>(row.e3);
-  }
-  static_assert(SPH_NROLES == 4, "sph_role_pick picks among four roles");
 
   /// Monaghan's (1994) repulsive boundary force, here beside the dynamic
   /// boundary's pressure: the force on a is c (x_a - x_b) with
@@ -537,6 +514,16 @@ namespace phys {
             U(p.hinv), U(p.norm), p.repulsion, U(p.rep_d), U(p.rep_r0sq), p.precision};
   }
 
+  /// The value of a template parameter of the pair terms (sph_fluid_pair) and loop (sph_fluid_row) that
+  /// stands for a setting not compiled in: the term is decided by the parameters at run time, as a branch
+  /// that every particle of a loop takes the same way (GPU kernels: phys::SPHDeviceTerms, sphlsm_dispatch.h).
+  constexpr int SPH_RUNTIME = -1;
+  /// A setting as a variant has it: its compiled value, or with SPH_RUNTIME the run-time one.
+  SPHLSM_INLINE constexpr int sph_setting(int compiled, int runtime)
+  {
+    return compiled == SPH_RUNTIME ? runtime : compiled;
+  }
+
   /// A particle as the pair sees it; prho2 = P/rho^2, computed once per particle.
   template <class T> struct FluidParticle {
     T rho, prho2, cs, mass, vx, vy, vz;
@@ -563,13 +550,16 @@ namespace phys {
   /// With REPEL, pairs that `repel` (sph_repels) add the wall repulsion, sph_repulsion.
   /// KERNEL, VISC, DIFF, XSPH and REPEL are compile-time copies of prm.kernel,
   /// prm.viscosity, prm.diffusion, prm.xsph and prm.repulsion: a term a scene
-  /// does not use is not in its loop.
+  /// does not use is not in its loop.  VISC, DIFF, XSPH and REPEL may be
+  /// SPH_RUNTIME instead: the term is then decided by prm at run time.
   template <class T, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL = 0>
   SPHLSM_FORCEINLINE FluidPairOut<T> sph_fluid_pair(const FluidParams<T> &prm, const FluidParticle<T> &a,
                                                     const FluidParticle<T> &b, T delx, T dely, T delz, T rsq,
                                                     bool diffuse = true, bool repel = false)
   {
-    const T r = sqrt(rsq);
+    const int visc = sph_setting(VISC, prm.viscosity), diff = sph_setting(DIFF, prm.diffusion);
+    const int xsph = sph_setting(XSPH, prm.xsph), repulsion = sph_setting(REPEL, prm.repulsion);
+    const T r = math::sqrt(rsq);
     const auto k = sph_kernel_q<T, KERNEL>(r * prm.hinv, prm.norm, prm.hinv);
     const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
     const T vr = dvx * delx + dvy * dely + dvz * delz;    // v_ab . r_ab
@@ -586,13 +576,13 @@ namespace phys {
     const T mu = prm.h * vr * inv_r2;
     // optional terms: computed, then multiplied by 1 or 0 (a select would let the compiler load their
     // operands under a mask, which stops SIMD loops from vectorising)
-    if (VISC == VISC_ARTIFICIAL) coef += (vr < T(0) ? T(1) : T(0)) * mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
+    if (visc == VISC_ARTIFICIAL) coef += (vr < T(0) ? T(1) : T(0)) * mm * prm.alpha * (a.cs + b.cs) * mu * inv_rhosum;
     T cdel = coef * k.fac;    // the force is cdel (x_a - x_b)
-    if (REPEL) cdel += (repel ? T(1) : T(0)) * sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass);
+    if (repulsion) cdel += (repel ? T(1) : T(0)) * sph_repulsion(rsq, prm.rep_d, prm.rep_r0sq, a.mass, b.mass);
     out.fx = cdel * delx;
     out.fy = cdel * dely;
     out.fz = cdel * delz;
-    if (VISC == VISC_LAMINAR) {    // 1/((rho_a + rho_b)(r^2 + eta^2)) is inv_both
+    if (visc == VISC_LAMINAR) {    // 1/((rho_a + rho_b)(r^2 + eta^2)) is inv_both
       const T lam = mm_neg * (rdw * inv_both) * (T(-4) * prm.nu0);
       out.fx += lam * dvx;
       out.fy += lam * dvy;
@@ -601,19 +591,19 @@ namespace phys {
     const T vdw = vr * k.fac;    // v_ab . grad_a W_ab (= v_ba . grad_b W_ba)
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
-    if (DIFF == DIFF_MOLTENI) {
+    if (diff == DIFF_MOLTENI) {
       const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
       const T on = diffuse ? T(1) : T(0);
       out.drho_a += on * d * b.mass / b.rho;
       out.drho_b -= on * d * a.mass / a.rho;
     }
-    if (XSPH) {
+    if (xsph) {
       const T w2 = T(2) * k.w * inv_rhosum;
       out.xw_a = b.mass * w2;
       out.xw_b = a.mass * w2;
     } else
       out.xw_a = out.xw_b = T(0);
-    out.visc_rate = fabs(mu);
+    out.visc_rate = math::fabs(mu);
     return out;
   }
 
@@ -639,7 +629,7 @@ namespace phys {
   }
 
   /// A packed array of atoms (sph_pack, sph_packed_index) as the pair loops read it: pk(j, k), value k of
-  /// atom j, by reference (SPHScatter::load4 takes the address of an atom's block).  n: the array's atoms.
+  /// atom j, by reference (sph_stage_load4 takes the address of an atom's block).  n: the array's atoms.
   template <class T> struct SPHPackedView {
     const T *p;
     sph_index_t<T> n;
@@ -670,638 +660,6 @@ namespace phys {
     return cs;
   }
 
-/// Lanes of the compensated pair loop's SIMD sums: two 64-byte vectors of T on CPUs, 1 on a GPU.
-#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
-#define SPHLSM_LANES(T) 1
-#else
-#define SPHLSM_LANES(T) int(128 / sizeof(T))
-#endif
-
-/// Lanes a pair loop in T runs at once on CPUs: GCC sizes its vectors by the loop's narrowest type
-/// (512-bit with AVX-512, see CMakeLists.txt, 256-bit with AVX, else 128-bit; 1 on a GPU).  A loop that
-/// reads the packed array has the int neighbour index, so one vector of ints: 8 doubles (two vectors) or
-/// 8 floats with AVX2.  A half row with AVX reads its neighbours' values from the stage
-/// (SPHScatter::load4, load8) and has no int: one vector, 4 doubles or 8 floats with AVX2 (8 doubles
-/// forced by simdlen(8) took 6 % longer, doc/benchmarks.md).  A half list's rows are padded to it.
-#define SPHLSM_MIN_SIZE(T) (sizeof(T) < sizeof(int) ? sizeof(T) : sizeof(int))
-#ifdef SPHLSM_AVX_ADD
-#define SPHLSM_LANE_SIZE(T) (sizeof(T) == sizeof(double) ? sizeof(T) : SPHLSM_MIN_SIZE(T))
-#else
-#define SPHLSM_LANE_SIZE(T) SPHLSM_MIN_SIZE(T)
-#endif
-#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__) || defined(__SYCL_DEVICE_ONLY__)
-#define SPHLSM_VLEN(T) 1
-#elif defined(SPHLSM_HW_GATHERS) && defined(__AVX512F__)
-#define SPHLSM_VLEN(T) int(64 / SPHLSM_LANE_SIZE(T))
-#elif defined(__AVX__)
-#define SPHLSM_VLEN(T) int(32 / SPHLSM_LANE_SIZE(T))
-#else
-#define SPHLSM_VLEN(T) int(16 / SPHLSM_LANE_SIZE(T))
-#endif
-
-  /// How far a half list's row of jnum neighbours is read: jnum rounded up to the SIMD width, so
-  /// that the SIMD loop has no scalar remainder (measured on AMD Zen 2: the remainder of rows of
-  /// about 46 took 10 % of the row's time).
-  template <class T> SPHLSM_INLINE int sph_row_end(int jnum)
-  {
-    return (jnum + SPHLSM_VLEN(T) - 1) / SPHLSM_VLEN(T) * SPHLSM_VLEN(T);
-  }
-
-  /// A particle's sums over its neighbours (double, whatever the loop's type).
-  struct FluidRowSums {
-    double f[3], drho, xsph[3], viscmax;
-    double virial[6];    ///< sum over neighbours of del (x) f: xx yy zz xy xz yz (both ends' halves: halve it)
-  };
-
-  /// What one neighbour adds to a particle's sums (zero if out of reach or without SPH).
-  template <class T> struct FluidRowTerm {
-    T q[13];    ///< f (3), drho, xsph (3), virial (6)
-    T visc_rate;
-  };
-
-#ifdef SPHLSM_AVX_ADD
-  /// For each mask of four lanes, the byte shuffle that moves the set lanes' ints to the front, in order.
-  struct SPHCompactLUT {
-    alignas(16) unsigned char b[16][16];
-  };
-  constexpr SPHCompactLUT sph_compact_lut()
-  {
-    SPHCompactLUT t{};
-    for (int mask = 0; mask < 16; mask++) {
-      int o = 0;
-      for (int k = 0; k < 4; k++)
-        if ((mask >> k) & 1) {
-          for (int c = 0; c < 4; c++) t.b[mask][4 * o + c] = (unsigned char) (4 * k + c);
-          o++;
-        }
-      for (; o < 4; o++)
-        for (int c = 0; c < 4; c++) t.b[mask][4 * o + c] = 0x80;    // zero
-    }
-    return t;
-  }
-  inline constexpr SPHCompactLUT SPH_COMPACT_LUT = sph_compact_lut();
-  /// A 4 x 4 block of doubles transposed: r_k lane l to c[l] lane k (rows of four neighbours' values to
-  /// each neighbour's four values, or back).
-  inline void sph_transpose4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d c[4])
-  {
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
-    c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-    c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
-    c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-  }
-  /// An 8 x 8 block of floats transposed: r[k] lane l to c[l] lane k.
-  inline void sph_transpose8(const __m256 r[8], __m256 c[8])
-  {
-    __m256 t[8], u[8];
-    for (int k = 0; k < 8; k += 2) {
-      t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);
-      t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]);
-    }
-    for (int k = 0; k < 8; k += 4) {
-      u[k] = _mm256_shuffle_ps(t[k], t[k + 2], 0x44);
-      u[k + 1] = _mm256_shuffle_ps(t[k], t[k + 2], 0xEE);
-      u[k + 2] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0x44);
-      u[k + 3] = _mm256_shuffle_ps(t[k + 1], t[k + 3], 0xEE);
-    }
-    for (int k = 0; k < 4; k++) {
-      c[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
-      c[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
-    }
-  }
-#endif
-
-#ifdef SPHLSM_AVX_ADD
-  /// The four neighbours j0-j3 of an in-reach test whose bits are set in mask, moved to the front of a
-  /// vector by a byte shuffle (SPH_COMPACT_LUT) and stored at near + m; returns m plus their number.
-  inline int sph_compact4(int *near, int m, int j0, int j1, int j2, int j3, int mask)
-  {
-    const __m128i idx = _mm_set_epi32(j3, j2, j1, j0);
-    const __m128i lut = _mm_load_si128(reinterpret_cast<const __m128i *>(SPH_COMPACT_LUT.b[mask]));
-    _mm_storeu_si128(reinterpret_cast<__m128i *>(near + m), _mm_shuffle_epi8(idx, lut));
-    return m + __builtin_popcount(unsigned(mask));
-  }
-#endif
-
-  /// The neighbours of i within the support (rsq < cut2, as sph_fluid_row decides) among its jnum
-  /// neighbours neigh(jj), written to near; returns how many, m.  A row of the pair loop over
-  /// them alone computes what it computes over the whole list (those beyond add zero) without the
-  /// list's skin: about a third of its pairs.  near[m] to near[sph_row_end<T>(m) - 1] are set to i
-  /// (the padding a half list's row reads and drops): near holds at least jnum + SPHLSM_VLEN(T).
-  /// With AVX, four neighbours at a time: their positions by one vector load each (4 doubles or floats:
-  /// x, y, z, vx), the four squared distances by a 4 x 4 transpose, the indices of those in reach moved
-  /// to the front (sph_compact4).
-  template <class Neigh, class Packed, class T>
-  SPHLSM_INLINE int sph_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2, int *near)
-  {
-    const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
-    int m = 0, jj = 0;
-#ifdef SPHLSM_AVX_ADD
-    if constexpr (std::is_same_v<T, double>) {
-      const __m256d ri = _mm256_loadu_pd(&pk(i, PK_X)), c2 = _mm256_set1_pd(cut2);
-      for (; jj + 4 <= jnum; jj += 4) {
-        const int j0 = neigh(jj), j1 = neigh(jj + 1), j2 = neigh(jj + 2), j3 = neigh(jj + 3);
-        const __m256d d0 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j0, PK_X)));    // dx, dy, dz, (v)
-        const __m256d d1 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j1, PK_X)));
-        const __m256d d2 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j2, PK_X)));
-        const __m256d d3 = _mm256_sub_pd(ri, _mm256_loadu_pd(&pk(j3, PK_X)));
-        __m256d c[4];
-        sph_transpose4(_mm256_mul_pd(d0, d0), _mm256_mul_pd(d1, d1), _mm256_mul_pd(d2, d2), _mm256_mul_pd(d3, d3),
-                       c);
-        const __m256d rsq = _mm256_add_pd(_mm256_add_pd(c[0], c[1]), c[2]);
-        m = sph_compact4(near, m, j0, j1, j2, j3, _mm256_movemask_pd(_mm256_cmp_pd(rsq, c2, _CMP_LT_OQ)));
-      }
-    } else if constexpr (std::is_same_v<T, float>) {
-      const __m128 ri = _mm_loadu_ps(&pk(i, PK_X)), c2 = _mm_set1_ps(cut2);
-      for (; jj + 4 <= jnum; jj += 4) {
-        const int j0 = neigh(jj), j1 = neigh(jj + 1), j2 = neigh(jj + 2), j3 = neigh(jj + 3);
-        __m128 d0 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j0, PK_X))), d1 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j1, PK_X)));
-        __m128 d2 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j2, PK_X))), d3 = _mm_sub_ps(ri, _mm_loadu_ps(&pk(j3, PK_X)));
-        d0 = _mm_mul_ps(d0, d0);
-        d1 = _mm_mul_ps(d1, d1);
-        d2 = _mm_mul_ps(d2, d2);
-        d3 = _mm_mul_ps(d3, d3);
-        _MM_TRANSPOSE4_PS(d0, d1, d2, d3);
-        const __m128 rsq = _mm_add_ps(_mm_add_ps(d0, d1), d2);
-        m = sph_compact4(near, m, j0, j1, j2, j3, _mm_movemask_ps(_mm_cmplt_ps(rsq, c2)));
-      }
-    }
-#endif
-    for (; jj < jnum; jj++) {
-      const int j = neigh(jj);
-      const T dx = xi - pk(j, PK_X), dy = yi - pk(j, PK_X + 1), dz = zi - pk(j, PK_X + 2);
-      near[m] = j;    // kept when in reach: no branch
-      m += (dx * dx + dy * dy + dz * dz < cut2) ? 1 : 0;
-    }
-    for (int k = m; k < sph_row_end<T>(m); k++) near[k] = i;
-    return m;
-  }
-
-  /// What a half list's row gave its neighbours, summed for the particle itself: minus its force, and its
-  /// largest viscous rate (a pair's is the same for both ends).
-  struct SPHRowShares {
-    double f[3], vmax;
-  };
-
-  /// sph_fluid_row's scatter of a full list's row: nothing goes to the neighbours (every pair is summed from
-  /// both ends).
-  struct SPHNoScatter {};
-
-  /// Where a half list's row adds what a pair gives its neighbour j (plain form: one thread per
-  /// rank, so no two writers): acc[SPH_NACC j + q], q = 0-2 the force, 3 the density rate, 4-6 the
-  /// XSPH sum, 7 the largest viscous rate (one cache line per atom), and with VIRIAL half the
-  /// pair's virial into vhalf[6j..] (the other half is the row's, add_own).  The SIMD loop stores each
-  /// neighbour's share in stage (its first SPH_NSTAGE_OUT rows of `stride` >= the row's length: contiguous
-  /// vector stores), then add() adds them one neighbour at a time and returns their sums the row
-  /// itself needs (SPHRowShares): so the SIMD loop keeps 4 sums fewer in registers.  With AVX,
-  /// add() takes four neighbours at a time (add4): their shares out of the stage's rows by 4 x 4
-  /// transposes, into each neighbour's cache line by two vector adds (the viscous rate by a max):
-  /// two stores a neighbour instead of eight.  Each neighbour's sums take the same additions in the
-  /// same order either way; the row's own force is summed in four partial sums.
-  ///
-  /// With AVX the stage has SPH_NSTAGE_IN rows more, after the SPH_NSTAGE_OUT rows of the shares: the values
-  /// a staged row reads of its neighbours (row SPH_NSTAGE_OUT + k holds packed value k, PK_X to PK_ROLE),
-  /// copied there by load4 (doubles; load8 into stage_f, floats) before the SIMD loop, so that the loop reads
-  /// them by contiguous vector loads instead of one scalar load per value and lane (GCC's gathers on AVX2).
-  constexpr int SPH_NSTAGE_OUT = 14, SPH_NSTAGE_IN = PK_ROLE + 1, SPH_NSTAGE = SPH_NSTAGE_OUT + SPH_NSTAGE_IN;
-  constexpr int SPH_NACC = 8;
-  /// The stage's row stride (doubles) for rows of up to n values: an odd number of 64-byte lines, so that no
-  /// two rows start at the same offset modulo 4 KiB (a load from one row would wait for stores to another
-  /// that match it in the address bits below 4 KiB).
-  SPHLSM_INLINE long sph_stage_stride(long n) { return ((n + 7) / 8 | 1) * 8; }
-  /// The staged x of four or eight neighbours (V, a GCC vector of T: SPHScatter::load4, load8): x where the
-  /// neighbour interacts with the row's particle (its role's entry of the row's `interacts`) and is not
-  /// padding (its lane's index below the row's jnum), else xfar, beyond the support.
-  template <class V, class T>
-  SPHLSM_INLINE V sph_staged_x(V x, V role, V lane, const SPHRoleRow<T> interacts, T jnum, T xfar)
-  {
-    return ((sph_role_pick(interacts, role) > T(0.5)) & (lane < jnum - T(0.5))) ? x : sph_splat<V>(xfar);
-  }
-  struct SPHScatter {
-    double *acc, *vhalf;
-    double *stage;
-    long stride;
-    float *stage_f = nullptr;    ///< a staged half row of floats' stage (AVX): SPH_NSTAGE rows of `stride` floats
-    /// The stage of a row whose shares are kept in S: stage_f for a staged row of floats, else stage.
-    template <class S> SPHLSM_INLINE S *stage_as() const
-    {
-      if constexpr (std::is_same_v<S, float>) return stage_f;
-      else return stage;
-    }
-    template <int XSPH, int VIRIAL, class S, class T> SPHLSM_INLINE void put(int jj, const FluidRowTerm<T> &u) const
-    {
-      S *const st = stage_as<S>();
-      for (int q = 0; q < 4; q++) st[q * stride + jj] = S(u.q[q]);
-      if (XSPH)
-        for (int q = 4; q < 7; q++) st[q * stride + jj] = S(u.q[q]);
-      if (VIRIAL)
-        for (int q = 7; q < 13; q++) st[q * stride + jj] = S(u.q[q]);
-      st[13 * stride + jj] = S(u.visc_rate);
-    }
-    template <int XSPH, int VIRIAL, class S, class Neigh>
-    SPHLSM_INLINE SPHRowShares add(int jnum, const Neigh neigh) const
-    {
-      SPHRowShares own = {{0.0, 0.0, 0.0}, 0.0};
-      const S *const st = stage_as<S>();
-      int jj = 0;
-#ifdef SPHLSM_AVX_ADD
-      if constexpr (std::is_same_v<S, float>) jj = add8<XSPH>(jnum, neigh, own);
-      else jj = add4<XSPH>(jnum, neigh, own);
-#endif
-      for (; jj < jnum; jj++) {
-        double *const a = acc + long(SPH_NACC) * neigh(jj);
-        for (int q = 0; q < (XSPH ? 7 : 4); q++) a[q] += double(st[q * stride + jj]);
-        for (int d = 0; d < 3; d++) own.f[d] -= double(st[d * stride + jj]);
-        const double vr = double(st[13 * stride + jj]);
-        a[7] = vr > a[7] ? vr : a[7];
-        own.vmax = vr > own.vmax ? vr : own.vmax;
-      }
-      if (VIRIAL)
-        for (jj = 0; jj < jnum; jj++)
-          for (int k = 0; k < 6; k++) vhalf[6 * neigh(jj) + k] += 0.5 * double(st[(7 + k) * stride + jj]);
-      return own;
-    }
-#ifdef SPHLSM_AVX_ADD
-    /// The packed values (PK_X to PK_ROLE) of neighbours 0 to jend - 1 (jend a multiple of 4) into the
-    /// stage's input rows, four neighbours at a time: each neighbour's first block (one cache line, two
-    /// vector loads) and its sound speed, mass and role (one), by three 4 x 4 transposes; CS: the sound
-    /// speed is read (artificial viscosity, delta-SPH).  A neighbour that does not interact with the row's
-    /// particle (its role's entry of `interacts`, the row's particle's row of SPHPairTable::interacts, is 0)
-    /// and the padding (jj >= jnum) are staged at x = xfar, beyond the support from the row's particle: the
-    /// SIMD loop then takes a pair as in reach when rsq < cut2, with no test of role or padding.  Each
-    /// neighbour's line of sums (acc) is prefetched for writing, so that add4's stores to it, after the SIMD
-    /// loop, find it in the L1 cache (fluid bench block, Zen 2, paired, pair time: double 0.95 of the
-    /// build without, 56 rounds; float 0.96, /kk 1.00: doc/benchmarks.md).  load8 does the same.
-    template <bool CS, class Neigh, class Packed>
-    SPHLSM_INLINE void load4(int jnum, int jend, const Neigh neigh, const Packed pk,
-                             const SPHRoleRow<double> interacts, double xfar) const
-    {
-      double *const in = stage + SPH_NSTAGE_OUT * stride;
-      const __m256d lanes = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
-      for (int jj = 0; jj < jend; jj += 4) {
-        __m256d lo[4], hi[4], b[4], c[4];
-        for (int k = 0; k < 4; k++) {
-          const int j = neigh(jj + k);
-          const double *const p = &pk(j, PK_X);
-          lo[k] = _mm256_loadu_pd(p);
-          hi[k] = _mm256_loadu_pd(p + 4);
-          b[k] = _mm256_loadu_pd(&pk(j, PK_CS));
-          __builtin_prefetch(acc + long(SPH_NACC) * j, 1, 3);    // its sums' line, for add4 (below)
-        }
-        sph_transpose4(b[0], b[1], b[2], b[3], c);        // sound speed, mass, role, pad
-        if (CS) _mm256_storeu_pd(in + PK_CS * stride + jj, c[0]);
-        _mm256_storeu_pd(in + PK_MASS * stride + jj, c[1]);
-        _mm256_storeu_pd(in + PK_ROLE * stride + jj, c[2]);
-        const __m256d role = c[2];
-        sph_transpose4(lo[0], lo[1], lo[2], lo[3], c);    // x, y, z, vx
-        c[0] = sph_staged_x(c[0], role, lanes + double(jj), interacts, double(jnum), xfar);
-        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + q) * stride + jj, c[q]);
-        sph_transpose4(hi[0], hi[1], hi[2], hi[3], c);    // vy, vz, rho, P/rho^2
-        for (int q = 0; q < 4; q++) _mm256_storeu_pd(in + (PK_X + 4 + q) * stride + jj, c[q]);
-      }
-    }
-    /// add()'s neighbours 0 to 4 floor(jnum/4) - 1, four at a time; returns where it stopped.
-    template <int XSPH, class Neigh> SPHLSM_INLINE int add4(int jnum, const Neigh neigh, SPHRowShares &own) const
-    {
-      const __m256d zero = _mm256_setzero_pd();
-      __m256d fx = zero, fy = zero, fz = zero, vm = zero;
-      int jj = 0;
-      for (; jj + 4 <= jnum; jj += 4) {
-        const double *const s = stage + jj;
-        const __m256d r0 = _mm256_loadu_pd(s), r1 = _mm256_loadu_pd(s + stride), r2 = _mm256_loadu_pd(s + 2 * stride);
-        const __m256d r3 = _mm256_loadu_pd(s + 3 * stride), r7 = _mm256_loadu_pd(s + 13 * stride);
-        const __m256d r4 = XSPH ? _mm256_loadu_pd(s + 4 * stride) : zero;    // not staged without XSPH
-        const __m256d r5 = XSPH ? _mm256_loadu_pd(s + 5 * stride) : zero;
-        const __m256d r6 = XSPH ? _mm256_loadu_pd(s + 6 * stride) : zero;
-        fx = _mm256_add_pd(fx, r0);
-        fy = _mm256_add_pd(fy, r1);
-        fz = _mm256_add_pd(fz, r2);
-        vm = _mm256_max_pd(vm, r7);
-        __m256d lo[4], hi[4];    // per neighbour: force and density rate; XSPH sum and viscous rate
-        sph_transpose4(r0, r1, r2, r3, lo);
-        sph_transpose4(r4, r5, r6, r7, hi);
-        for (int k = 0; k < 4; k++) {
-          double *const a = acc + long(SPH_NACC) * neigh(jj + k);
-          _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), lo[k]));
-          const __m256d h = _mm256_loadu_pd(a + 4);
-          _mm256_storeu_pd(a + 4, _mm256_blend_pd(_mm256_add_pd(h, hi[k]), _mm256_max_pd(hi[k], h), 0x8));
-        }
-      }
-      double v[4];
-      const __m256d sums[3] = {fx, fy, fz};
-      for (int d = 0; d < 3; d++) {
-        _mm256_storeu_pd(v, sums[d]);
-        own.f[d] = -((v[0] + v[1]) + (v[2] + v[3]));
-      }
-      _mm256_storeu_pd(v, vm);
-      for (int k = 0; k < 4; k++) own.vmax = v[k] > own.vmax ? v[k] : own.vmax;
-      return jj;
-    }
-    /// load4 for a half row of floats (stage_f), eight neighbours at a time: each neighbour's first block
-    /// (8 floats: one vector load) by an 8 x 8 transpose, its sound speed, mass and role (4 floats) by a 4 x 4
-    /// transpose in each half of a vector.
-    template <bool CS, class Neigh, class Packed>
-    SPHLSM_INLINE void load8(int jnum, int jend, const Neigh neigh, const Packed pk, const SPHRoleRow<float> interacts,
-                             float xfar) const
-    {
-      float *const in = stage_f + SPH_NSTAGE_OUT * stride;
-      const __m256 lanes = _mm256_set_ps(7.0f, 6.0f, 5.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.0f);
-      for (int jj = 0; jj < jend; jj += 8) {
-        __m256 a[8], c[8], m[4];
-        __m128 b[8];
-        for (int k = 0; k < 8; k++) {
-          const int j = neigh(jj + k);
-          a[k] = _mm256_loadu_ps(&pk(j, PK_X));
-          b[k] = _mm_loadu_ps(&pk(j, PK_CS));
-          __builtin_prefetch(acc + long(SPH_NACC) * j, 1, 3);
-        }
-        for (int k = 0; k < 4; k++) m[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(b[k]), b[k + 4], 1);
-        const __m256 u0 = _mm256_unpacklo_ps(m[0], m[1]), u1 = _mm256_unpackhi_ps(m[0], m[1]);
-        const __m256 u2 = _mm256_unpacklo_ps(m[2], m[3]), u3 = _mm256_unpackhi_ps(m[2], m[3]);
-        const __m256 role = _mm256_shuffle_ps(u1, u3, 0x44);    // and sound speed, mass: lanes in order
-        if (CS) _mm256_storeu_ps(in + PK_CS * stride + jj, _mm256_shuffle_ps(u0, u2, 0x44));
-        _mm256_storeu_ps(in + PK_MASS * stride + jj, _mm256_shuffle_ps(u0, u2, 0xEE));
-        _mm256_storeu_ps(in + PK_ROLE * stride + jj, role);
-        sph_transpose8(a, c);    // x, y, z, vx, vy, vz, rho, P/rho^2
-        c[0] = sph_staged_x(c[0], role, lanes + float(jj), interacts, float(jnum), xfar);
-        for (int q = 0; q < 8; q++) _mm256_storeu_ps(in + (PK_X + q) * stride + jj, c[q]);
-      }
-    }
-    /// add4 for a half row of floats (stage_f), eight neighbours at a time: their shares by an 8 x 8
-    /// transpose, each neighbour's converted to doubles and added to its cache line by two vector adds.
-    template <int XSPH, class Neigh> SPHLSM_INLINE int add8(int jnum, const Neigh neigh, SPHRowShares &own) const
-    {
-      const __m256 zero = _mm256_setzero_ps();
-      __m256d f = _mm256_setzero_pd(), vm = _mm256_setzero_pd();
-      int jj = 0;
-      for (; jj + 8 <= jnum; jj += 8) {
-        const float *const s = stage_f + jj;
-        __m256 r[8], c[8];
-        for (int q = 0; q < 4; q++) r[q] = _mm256_loadu_ps(s + q * stride);    // force, density rate
-        for (int q = 4; q < 7; q++) r[q] = XSPH ? _mm256_loadu_ps(s + q * stride) : zero;    // XSPH sum
-        r[7] = _mm256_loadu_ps(s + 13 * stride);    // viscous rate
-        sph_transpose8(r, c);
-        for (int k = 0; k < 8; k++) {
-          double *const a = acc + long(SPH_NACC) * neigh(jj + k);
-          const __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(c[k]));
-          const __m256d hi = _mm256_cvtps_pd(_mm256_extractf128_ps(c[k], 1));
-          _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), lo));
-          const __m256d h = _mm256_loadu_pd(a + 4);
-          _mm256_storeu_pd(a + 4, _mm256_blend_pd(_mm256_add_pd(h, hi), _mm256_max_pd(hi, h), 0x8));
-          f = _mm256_add_pd(f, lo);
-          vm = _mm256_max_pd(vm, hi);
-        }
-      }
-      double v[4];
-      _mm256_storeu_pd(v, f);
-      for (int d = 0; d < 3; d++) own.f[d] = -v[d];
-      _mm256_storeu_pd(v, vm);
-      own.vmax = v[3] > own.vmax ? v[3] : own.vmax;
-      return jj;
-    }
-#endif
-    /// Row i's own sums (sph_fluid_row's result) into acc[SPH_NACC i..], half its virial into vhalf[6i..].
-    template <int VIRIAL> SPHLSM_INLINE void add_own(int i, const FluidRowSums &r) const
-    {
-      double *const a = acc + long(SPH_NACC) * i;
-      for (int d = 0; d < 3; d++) {
-        a[d] += r.f[d];
-        a[4 + d] += r.xsph[d];
-      }
-      a[3] += r.drho;
-      a[7] = r.viscmax > a[7] ? r.viscmax : a[7];
-      if (VIRIAL)
-        for (int k = 0; k < 6; k++) vhalf[6 * long(i) + k] += 0.5 * r.virial[k];
-    }
-  };
-
-  /// The pair loop of pair sphlsm/fluid, both forms: particle i over its jnum
-  /// neighbours j = neigh(jj), pk(j, k) their packed values (sph_pack,
-  /// sph_packed_index).  Of a full list (scatter an SPHNoScatter): i's sums
-  /// only; of a half list (each pair once, Newton's third law), also what
-  /// each pair gives j, added by scatter.add (SPHScatter); a half list's row
-  /// is read up to sph_row_end<T>(jnum), its padding any atom (sph_in_reach
-  /// pads with i), dropped as below.  One SIMD loop on
-  /// CPUs, without branches (a pair out of reach or without SPH contributes
-  /// zero: its kernel is taken beyond the support).  T = double or float; COMP: Neumaier-compensated sums
-  /// of i's terms, kept per lane in SPHLSM_LANES(T) lanes (plain sums use the
-  /// loop's reduction clause; j's terms are added in double).  Returned in
-  /// double.  Var: the SPHVariant (sph_dispatch); VIRIAL: sum the virial too.
-  template <class Var, int VIRIAL, class Neigh, class Packed, class Scatter = SPHNoScatter,
-            class T = typename Var::real>
-  SPHLSM_INLINE FluidRowSums sph_fluid_row(const FluidParams<T> &prm_in, const SPHPairTable<T> &table, int i, int jnum,
-                                           const Neigh neigh, const Packed pk, const Scatter scatter = Scatter())
-  {
-    // the parameters by value: the loop's stores (of doubles) might alias a reference's fields, so that the
-    // compiler would load them, and recompute their products, for every vector of pairs
-    const FluidParams<T> prm = prm_in;
-    constexpr bool HALF = !std::is_same_v<Scatter, SPHNoScatter>;
-    constexpr bool COMP = Var::comp;
-    constexpr int KERNEL = Var::kernel, VISC = Var::visc, DIFF = Var::diff, XSPH = Var::xsph, REPEL = Var::repel;
-    constexpr int NQ = 7 + (VIRIAL ? 6 : 0);    // f, drho, xsph, virial
-    const int ri = int(pk(i, PK_ROLE));
-    const SPHRoleRow<T> interacts = sph_role_row(table.interacts, ri), diffuses = sph_role_row(table.diffuses, ri),
-                        repels = sph_role_row(table.repels, ri);
-    const FluidParticle<T> a = {pk(i, PK_RHO), pk(i, PK_PRHO2), pk(i, PK_CS), pk(i, PK_MASS),
-                                pk(i, PK_V), pk(i, PK_V + 1), pk(i, PK_V + 2)};
-    const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
-    const T cut2 = T(4) * prm.h * prm.h;
-    const int jend = HALF && !COMP ? sph_row_end<T>(jnum) : jnum;
-
-    // a half row (not compensated) with AVX reads its neighbours' values from the stage (SPHScatter::load4,
-    // doubles; load8, floats), others from the packed array; a staged row keeps its neighbours' shares in T
-    // (S), others in double
-#ifdef SPHLSM_AVX_ADD
-    constexpr bool STAGED = HALF && !COMP;
-#else
-    constexpr bool STAGED = false;
-#endif
-    using S = std::conditional_t<STAGED, T, double>;
-    const T *staged = nullptr;
-    long ins = 0;
-    if constexpr (STAGED) {
-      constexpr bool CS = VISC == VISC_ARTIFICIAL || DIFF != DIFF_NONE;
-      if constexpr (std::is_same_v<T, double>)
-        scatter.template load4<CS>(jnum, jend, neigh, pk, interacts, xi + T(4) * prm.h);
-      else
-        scatter.template load8<CS>(jnum, jend, neigh, pk, interacts, xi + T(4) * prm.h);
-      staged = scatter.template stage_as<T>() + SPH_NSTAGE_OUT * scatter.stride;
-      ins = scatter.stride;
-    }
-    const auto value = [&](int jj, int j, int k) SPHLSM_ALWAYS_INLINE -> T {
-      if constexpr (STAGED) return staged[k * ins + jj];
-      else return pk(j, k);
-    };
-
-    // neighbour jj (valid: jj < jnum; others add nothing: a half list's padding, read as it is, or in the
-    // compensated loop the last neighbour again, loaded for every lane; a staged row ignores valid: load4
-    // or load8 put its padding beyond the support)
-    const auto term = [&](int jj, bool valid) SPHLSM_ALWAYS_INLINE {
-      const int j = STAGED ? 0 : neigh((HALF && !COMP) || valid ? jj : jnum - 1);
-      const T delx = xi - value(jj, j, PK_X), dely = yi - value(jj, j, PK_X + 1), delz = zi - value(jj, j, PK_X + 2);
-      const T rsq = delx * delx + dely * dely + delz * delz;
-      // staged: the role and the padding are in the staged position already (load4, load8)
-      const T rj = STAGED && DIFF == DIFF_NONE && !REPEL ? T(0) : value(jj, j, PK_ROLE);
-      const bool in = STAGED ? rsq < cut2 : valid & (rsq < cut2) & (sph_role_pick(interacts, rj) > T(0.5));
-      const FluidParticle<T> b = {value(jj, j, PK_RHO), value(jj, j, PK_PRHO2), value(jj, j, PK_CS),
-                                  value(jj, j, PK_MASS), value(jj, j, PK_V), value(jj, j, PK_V + 1),
-                                  value(jj, j, PK_V + 2)};
-      // a pair that is not `in` is taken at twice the support radius, where both kernels and their
-      // gradients are 0 (clamped) and so is the repulsion (its range is at most the support): all it gives
-      // is 0 times finite values, without a select per term (only the viscous rate takes one)
-      const auto out = sph_fluid_pair<T, KERNEL, VISC, DIFF, XSPH, REPEL>(
-          prm, a, b, delx, dely, delz, in ? rsq : T(4) * cut2, sph_role_pick(diffuses, rj) > T(0.5),
-          sph_role_pick(repels, rj) > T(0.5));
-      FluidRowTerm<T> t;
-      t.q[0] = out.fx;
-      t.q[1] = out.fy;
-      t.q[2] = out.fz;
-      t.q[3] = out.drho_a;
-      const T dvx = a.vx - b.vx, dvy = a.vy - b.vy, dvz = a.vz - b.vz;
-      const T nxw = XSPH ? -out.xw_a : T(0);
-      t.q[4] = nxw * dvx;
-      t.q[5] = nxw * dvy;
-      t.q[6] = nxw * dvz;
-      t.q[7] = delx * t.q[0];
-      t.q[8] = dely * t.q[1];
-      t.q[9] = delz * t.q[2];
-      t.q[10] = delx * t.q[1];
-      t.q[11] = delx * t.q[2];
-      t.q[12] = dely * t.q[2];
-      t.visc_rate = in ? out.visc_rate : T(0);
-      if constexpr (HALF) {    // j's share: the opposite force, its density rate and XSPH sum, the same virial
-        FluidRowTerm<T> u;
-        for (int d = 0; d < 3; d++) u.q[d] = -t.q[d];
-        u.q[3] = out.drho_b;
-        const T xwb = XSPH ? out.xw_b : T(0);
-        u.q[4] = xwb * dvx;
-        u.q[5] = xwb * dvy;
-        u.q[6] = xwb * dvz;
-        for (int k = 7; k < 13; k++) u.q[k] = t.q[k];
-        u.visc_rate = t.visc_rate;
-        scatter.template put<XSPH, VIRIAL, S>(jj, u);    // padding lanes (COMP) write past the row: never added
-      }
-      return t;
-    };
-
-    double tot[13] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double vmax = 0.0;
-    if constexpr (!COMP) {
-      T s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0, s8 = 0, s9 = 0, s10 = 0, s11 = 0, s12 = 0;
-      T vm = 0;
-      SPHLSM_SIMD(reduction(+ : s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12) reduction(max : vm))
-      for (int jj = 0; jj < jend; jj++) {
-        const FluidRowTerm<T> t = term(jj, !HALF || jj < jnum);
-        if (!HALF) {    // a half row's force and viscous rate: from what its neighbours took (scatter.add)
-          s0 += t.q[0];
-          s1 += t.q[1];
-          s2 += t.q[2];
-          vm = t.visc_rate > vm ? t.visc_rate : vm;
-        }
-        s3 += t.q[3];
-        if (XSPH) {
-          s4 += t.q[4];
-          s5 += t.q[5];
-          s6 += t.q[6];
-        }
-        if (VIRIAL) {
-          s7 += t.q[7];
-          s8 += t.q[8];
-          s9 += t.q[9];
-          s10 += t.q[10];
-          s11 += t.q[11];
-          s12 += t.q[12];
-        }
-      }
-      const T sum[13] = {s0, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12};
-      for (int q = 0; q < 13; q++) tot[q] = double(sum[q]);
-      vmax = double(vm);
-    } else {
-      constexpr int W = SPHLSM_LANES(T);
-      T s[NQ][W], c[NQ][W], vm[W];
-      for (int k = 0; k < W; k++) {
-        for (int q = 0; q < NQ; q++) s[q][k] = c[q][k] = T(0);
-        vm[k] = T(0);
-      }
-      for (int j0 = 0; j0 < jnum; j0 += W) {
-        SPHLSM_SIMD()
-        for (int k = 0; k < W; k++) {
-          const FluidRowTerm<T> t = term(j0 + k, j0 + k < jnum);
-          SPHLSM_UNROLL
-          for (int q = 0; q < NQ; q++) sum_add<T, true>(s[q][k], c[q][k], t.q[q]);
-          vm[k] = t.visc_rate > vm[k] ? t.visc_rate : vm[k];
-        }
-      }
-      for (int k = 0; k < W; k++) {
-        for (int q = 0; q < NQ; q++) tot[q] += double(s[q][k]) + double(c[q][k]);
-        vmax = double(vm[k]) > vmax ? double(vm[k]) : vmax;
-      }
-    }
-    if constexpr (HALF) {
-      const SPHRowShares own = scatter.template add<XSPH, VIRIAL, S>(jnum, neigh);
-      if (!COMP) {
-        for (int d = 0; d < 3; d++) tot[d] = own.f[d];
-        vmax = own.vmax;
-      }
-    }
-    FluidRowSums r;
-    for (int d = 0; d < 3; d++) {
-      r.f[d] = tot[d];
-      r.xsph[d] = tot[4 + d];
-    }
-    r.drho = tot[3];
-    r.viscmax = vmax;
-    for (int q = 0; q < 6; q++) r.virial[q] = tot[7 + q];
-    return r;
-  }
-
-  template <int V> struct IntC {
-    static constexpr int value = V;
-  };
-
-  /// One compiled variant of the pair loop: its arithmetic and terms.
-  template <class T, bool COMP, int KERNEL, int VISC, int DIFF, int XSPH, int REPEL> struct SPHVariant {
-    using real = T;
-    static constexpr bool comp = COMP;
-    static constexpr int kernel = KERNEL, visc = VISC, diff = DIFF, xsph = XSPH, repel = REPEL;
-  };
-
-  /// Calls f(SPHVariant<...>()) for the variant prm selects (precision,
-  /// kernel, viscosity, diffusion, XSPH, repulsion): the one switch between
-  /// run-time settings and compiled variants.
-  template <class T, class F> inline void sph_dispatch(const FluidParams<T> &prm, F &&f)
-  {
-    auto kernel = [&](auto real, auto comp) {
-      auto visc = [&](auto k) {
-        auto diff = [&](auto v) {
-          auto xsph = [&](auto d) {
-            auto repel = [&](auto x) {
-              using R = decltype(real);
-              constexpr bool C = decltype(comp)::value;
-              constexpr int K = decltype(k)::value, V = decltype(v)::value, D = decltype(d)::value;
-              constexpr int X = decltype(x)::value;
-              if (prm.repulsion) f(SPHVariant<R, C, K, V, D, X, 1>());
-              else f(SPHVariant<R, C, K, V, D, X, 0>());
-            };
-            if (prm.xsph) repel(IntC<1>());
-            else repel(IntC<0>());
-          };
-          if (prm.diffusion == DIFF_MOLTENI) xsph(IntC<DIFF_MOLTENI>());
-          else xsph(IntC<DIFF_NONE>());
-        };
-        if (prm.viscosity == VISC_LAMINAR) diff(IntC<VISC_LAMINAR>());
-        else if (prm.viscosity == VISC_ARTIFICIAL) diff(IntC<VISC_ARTIFICIAL>());
-        else diff(IntC<VISC_NONE>());
-      };
-      if (prm.kernel == KERNEL_CUBIC) visc(IntC<KERNEL_CUBIC>());
-      else visc(IntC<KERNEL_WENDLAND>());
-    };
-    if (prm.precision == PREC_FLOAT) kernel(float(0), IntC<0>());
-    else if (prm.precision == PREC_KAHAN) kernel(float(0), IntC<1>());
-    else kernel(double(0), IntC<0>());
-  }
-
   /// Prescribed rotation of a boundary particle (a rotor): about the axis
   /// through p with unit direction a at angular velocity omega (rad/s, right
   /// hand), from its position r0 at the time origin to time t after it
@@ -1311,7 +669,7 @@ namespace phys {
                                                     T r[3], T v[3])
   {
     const T d[3] = {r0[0] - p[0], r0[1] - p[1], r0[2] - p[2]};
-    const T c = cos(omega * t), s = sin(omega * t), ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+    const T c = math::cos(omega * t), s = math::sin(omega * t), ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
     const T axd[3] = {a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]};
     T e[3];
     for (int k = 0; k < 3; k++) {
@@ -1337,7 +695,7 @@ namespace phys {
   template <class T> SPHLSM_INLINE void prescribed_motion(const Motion<T> &m, T t, const T r0[3], T r[3], T v[3])
   {
     rotate_about(m.p, m.a, m.omega, t, r0, r, v);
-    const T s = sin(m.wfreq * t), c = cos(m.wfreq * t);
+    const T s = math::sin(m.wfreq * t), c = math::cos(m.wfreq * t);
     for (int k = 0; k < 3; k++) {
       r[k] += m.vel[k] * t + m.amp[k] * s;
       v[k] += m.vel[k] + m.amp[k] * m.wfreq * c;
@@ -1395,7 +753,7 @@ namespace phys {
   template <class T> SPHLSM_INLINE int lsm_substeps(T dt, T dt_stable)
   {
     if (!(dt_stable > T(0)) || dt <= dt_stable) return 1;
-    const T n = ceil(dt / dt_stable * T(1.0 - 1.0e-12));
+    const T n = math::ceil(dt / dt_stable * T(1.0 - 1.0e-12));
     return n > T(1.0e6) ? 1000000 : int(n);
   }
 
@@ -1405,48 +763,13 @@ namespace phys {
   /// (Pa < B).  Computed once per type, on the host.
   template <class T> inline T sph_cavitation_density(T rho0, T c0, T gamma, T pa)
   {
-    return rho0 * pow(T(1) - pa * gamma / (c0 * c0 * rho0), T(1) / gamma);
+    return rho0 * math::pow(T(1) - pa * gamma / (c0 * c0 * rho0), T(1) / gamma);
   }
 
   /// Tait density at pressure P, the inverse of tait_pressure: rho0 (1 + P/B)^(1/gamma).
   template <class T> SPHLSM_INLINE T tait_density(T p, T rho0, T c0, T gamma)
   {
-    return rho0 * pow(T(1) + p * gamma / (c0 * c0 * rho0), T(1) / gamma);
-  }
-
-  /// Density of an SPH-LSM particle i with the pressure extrapolated from the
-  /// fluid around it (pair_style sphlsm/fluid interface extrapolate; Adami,
-  /// Hu & Adams 2012, their Eq. 27, without the body's own acceleration):
-  ///   P_i = sum_f W_if (P_f + rho_f g.(x_i - x_f)) / sum_f W_if
-  /// over the fluid particles f in reach, g the gravity vector, held at or
-  /// above 0 (no suction at a body's face, as DualSPHysics' density floor for
-  /// boundaries), and turned into a density by the inverse Tait equation with
-  /// the type's rho0, c0, gamma.  With no fluid in reach: rho_old.  pk(j, k):
-  /// the packed values (sph_pack), neigh(jj): the neighbours.
-  template <class Neigh, class Packed>
-  SPHLSM_INLINE double sph_extrapolated_density(int kernel, int dim, double h, const double g[3], int i, int jnum,
-                                                const Neigh neigh, const Packed pk, double rho_old, double rho0,
-                                                double c0, double gamma)
-  {
-    const double a = sph_kernel_norm(kernel, dim, h), hinv = 1.0 / h, cut2 = 4.0 * h * h;
-    const double xi = double(pk(i, PK_X)), yi = double(pk(i, PK_X + 1)), zi = double(pk(i, PK_X + 2));
-    double sw = 0.0, swp = 0.0;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = neigh(jj);
-      if (int(pk(j, PK_ROLE)) != ROLE_FLUID) continue;
-      const double dx = xi - double(pk(j, PK_X)), dy = yi - double(pk(j, PK_X + 1)), dz = zi - double(pk(j, PK_X + 2));
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cut2) continue;
-      const double q = sqrt(rsq) * hinv;
-      const double w = kernel == KERNEL_WENDLAND ? sph_kernel_q<double, KERNEL_WENDLAND>(q, a, hinv).w
-                                                 : sph_kernel_q<double, KERNEL_CUBIC>(q, a, hinv).w;
-      const double rho = double(pk(j, PK_RHO)), p = double(pk(j, PK_PRHO2)) * rho * rho;
-      sw += w;
-      swp += w * (p + rho * (g[0] * dx + g[1] * dy + g[2] * dz));
-    }
-    if (!(sw > 0.0)) return rho_old;
-    const double p = swp / sw;
-    return tait_density(p > 0.0 ? p : 0.0, rho0, c0, gamma);
+    return rho0 * math::pow(T(1) + p * gamma / (c0 * c0 * rho0), T(1) / gamma);
   }
 
   /// A density held at or above its type's floor: rho0 for DualSPHysics' dynamic boundary particles
@@ -1469,7 +792,7 @@ namespace phys {
   /// dt_nu = 0.125 h^2/nu0.
   template <class T> SPHLSM_INLINE T sph_dt_force(T h, T acc)
   {
-    return acc > T(0) ? sqrt(h / acc) : T(1e300);
+    return acc > T(0) ? math::sqrt(h / acc) : T(1e300);
   }
   template <class T> SPHLSM_INLINE T sph_dt_acoustic(T h, T cs, T visc_rate_max)
   {

@@ -1,7 +1,10 @@
-// Tests of sphlsm_physics.h alone: closed-form values, symmetries, clamps.
+// Tests of the formula and pair-loop headers alone (sphlsm_physics.h, sphlsm_row.h, sphlsm_dispatch.h):
+// closed-form values, symmetries, clamps, the loop against its pair terms.
 // Exit status 0 when every check passes; each failure prints one line.
 
+#include "sphlsm_dispatch.h"
 #include "sphlsm_physics.h"
+#include "sphlsm_row.h"
 
 #include <cmath>
 #include <cstdio>
@@ -274,7 +277,7 @@ int main()
             prm.xsph = xsph;
             prm.repulsion = rep;
             prm.norm = sph_kernel_norm(kernel, 3, prm.h);
-            sph_dispatch(prm, [&](auto var) {
+            sph_dispatch<SPH_HOST_TERMS>(prm, [&](auto var) {
               using Var = decltype(var);
               constexpr int K = Var::kernel, V = Var::visc, D = Var::diff, X = Var::xsph, R = Var::repel;
               close("dispatch picks double", std::is_same_v<typename Var::real, double> && !Var::comp, 1.0, 0.0);
@@ -483,6 +486,54 @@ int main()
                  "half vs full list, float", 1e-5);
     half_vs_full(SPHVariant<float, false, KERNEL_WENDLAND, VISC_LAMINAR, DIFF_NONE, 1, 0>(), Pf, prmf, tf,
                  "half vs full list, float laminar", 1e-5);
+
+    // the GPU's variants (every optional term decided at run time, SPH_DEVICE_TERMS) sum what the compiled
+    // variant of the same settings sums, to rounding (the compiler contracts and orders the two loops'
+    // arithmetic differently), every setting, every precision (full list, as on a GPU)
+    int compared = 0;
+    for (int prec = 0; prec < 3; prec++)
+      for (int kernel = 0; kernel < 2; kernel++)
+        for (int visc = 0; visc < 3; visc++)
+          for (int diff = 0; diff < 2; diff++)
+            for (int xsph = 0; xsph < 2; xsph++)
+              for (int rep = 0; rep < 2; rep++) {
+                FluidParams<double> p = prm;
+                p.precision = prec;
+                p.kernel = kernel;
+                p.viscosity = visc;
+                p.diffusion = diff;
+                p.xsph = xsph;
+                p.repulsion = rep;
+                p.norm = sph_kernel_norm(kernel, 3, h);
+                FluidRowSums r[2];
+                int variants = 0;
+                const auto row = [&](auto var) {
+                  using Var = decltype(var);
+                  using T = typename Var::real;
+                  const FluidParams<T> pt = fluid_params_as<T>(p);
+                  if constexpr (std::is_same_v<T, double>) r[variants++] = sph_fluid_row<Var, 1>(pt, td, 0, jnum, nb, P);
+                  else r[variants++] = sph_fluid_row<Var, 1>(pt, tf, 0, jnum, nb, Pf);
+                };
+                sph_dispatch<SPH_HOST_TERMS>(p, row);
+                sph_dispatch<SPH_DEVICE_TERMS>(p, row);
+                const double tol = prec == PREC_DOUBLE ? 1e-13 : 1e-5;
+                const double fs = std::sqrt(r[0].f[0] * r[0].f[0] + r[0].f[1] * r[0].f[1] + r[0].f[2] * r[0].f[2]);
+                const double xs = std::fabs(r[0].xsph[0]) + std::fabs(r[0].xsph[1]) + std::fabs(r[0].xsph[2]) + 1e-300;
+                double err = std::fabs(r[0].drho - r[1].drho) / std::fabs(r[0].drho) +
+                             std::fabs(r[0].viscmax - r[1].viscmax) / r[0].viscmax;
+                for (int d = 0; d < 3; d++)
+                  err += std::fabs(r[0].f[d] - r[1].f[d]) / fs + std::fabs(r[0].xsph[d] - r[1].xsph[d]) / xs;
+                char what[96];
+                std::snprintf(what, sizeof(what), "run-time terms = compiled, prec %d kernel %d visc %d diff %d xsph %d rep %d",
+                              prec, kernel, visc, diff, xsph, rep);
+                checks++;
+                if (!(err <= tol)) {
+                  std::printf("FAIL %s: relative difference %.3g, want <= %.3g\n", what, err, tol);
+                  failures++;
+                }
+                compared += variants == 2 && fs > 0.0 && (xsph == 0) == (r[0].xsph[0] == 0.0);
+              }
+    close("run-time terms: every setting compared", compared, 144, 0.0);
   }
 
   // float instantiation compiles and agrees to float precision
