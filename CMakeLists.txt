@@ -139,7 +139,13 @@ foreach(_flag IN LISTS _simd_flags)
 endforeach()
 target_compile_options(sphlsmplugin PRIVATE ${_simd_ok})
 
-# Tests of the formula header alone (no LAMMPS)
+# A Kokkos Tools library counting kernel launches (bench/launches.py)
+if(SPHLSM_KOKKOS)
+  add_library(sphlsm_launches MODULE bench/kokkos_launches.cpp)
+  set_target_properties(sphlsm_launches PROPERTIES PREFIX "lib" SUFFIX ".so")
+endif()
+
+# Tests of the formula headers alone (no LAMMPS)
 add_executable(test_sphlsm_physics unittest/cpp/test_sphlsm_physics.cpp)
 target_include_directories(test_sphlsm_physics PRIVATE ${SPHLSM_SRC})
 target_compile_options(test_sphlsm_physics PRIVATE ${_simd_ok})    # the pair loop as the plugin compiles it

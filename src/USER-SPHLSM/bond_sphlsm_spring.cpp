@@ -64,6 +64,7 @@ BondSPHLSMSpring::BondSPHLSMSpring(LAMMPS *_lmp) :
     precision(PREC_DOUBLE), check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
     cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1)
 {
+  hs = new HostState;
   comm_forward = 3;
   comm_reverse = 3;
   writedata = 1;
@@ -82,6 +83,7 @@ BondSPHLSMSpring::~BondSPHLSMSpring()
   }
   memory->destroy(cosine_sum);
   memory->destroy(cell_corner);
+  delete hs;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -150,7 +152,7 @@ template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_paper()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const int newton_bond = force->newton_bond;
-  const LSMMaterial *mat = material.data();
+  const LSMMaterial *mat = hs->material.data();
 
   // pass 1: direction-cosine sums, complete on ghosts after comm
 
@@ -233,7 +235,7 @@ void BondSPHLSMSpring::build_cells()
 
   ncell = 0;
   for (int i = 0; i < nlocal; i++)
-    if (cells[i][0] > 0 && material[type[i]].model == LSM_CELL) ncell++;
+    if (cells[i][0] > 0 && hs->material[type[i]].model == LSM_CELL) ncell++;
   if (ncell > maxcell) {
     maxcell = ncell;
     memory->destroy(cell_corner);
@@ -243,7 +245,7 @@ void BondSPHLSMSpring::build_cells()
   tagint missing_tag = 0;
   int n = 0;
   for (int i = 0; i < nlocal; i++) {
-    if (cells[i][0] <= 0 || material[type[i]].model != LSM_CELL) continue;
+    if (cells[i][0] <= 0 || hs->material[type[i]].model != LSM_CELL) continue;
     cell_corner[n][0] = i;
     for (int c = 1; c < cell_nc; c++) {
       const int j = atom->map(cells[i][c - 1]);
@@ -279,7 +281,7 @@ template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
   const int *type = atom->type;
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
-  const LSMMaterial *mat = material.data();
+  const LSMMaterial *mat = hs->material.data();
   const double inv_nc = 1.0 / cell_nc;
   auto *sum = force_sums<T, COMPENSATED>(atom->nlocal + atom->nghost);
 
@@ -432,10 +434,10 @@ void BondSPHLSMSpring::init_style()
 
 void BondSPHLSMSpring::set_material(int itype, const LSMMaterial &m)
 {
-  if ((int) material.size() < atom->ntypes + 1) material.resize(atom->ntypes + 1, LSMMaterial{});
-  material[itype] = m;
+  if ((int) hs->material.size() < atom->ntypes + 1) hs->material.resize(atom->ntypes + 1, LSMMaterial{});
+  hs->material[itype] = m;
   any_paper = any_cell = any_correction = damping = any_volume = 0;
-  for (const auto &mt : material) {
+  for (const auto &mt : hs->material) {
     if (mt.model == LSM_CELL && mt.cell_k[2] != 0.0) any_volume = 1;
     if (mt.model == LSM_PAPER) any_paper = 1;
     if (mt.model == LSM_PAPER && mt.correction) any_correction = 1;
@@ -455,9 +457,9 @@ void BondSPHLSMSpring::set_material(int itype, const LSMMaterial &m)
 
 bool BondSPHLSMSpring::same_material(int t1, int t2) const
 {
-  const int n = material.size();
+  const int n = hs->material.size();
   if (t1 >= n || t2 >= n) return t1 >= n && t2 >= n;
-  return std::memcmp(&material[t1], &material[t2], sizeof(LSMMaterial)) == 0;
+  return std::memcmp(&hs->material[t1], &hs->material[t2], sizeof(LSMMaterial)) == 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -515,8 +517,8 @@ double BondSPHLSMSpring::single(int btype, double rsq, int i, int j, double &ffo
 {
   fforce = 0.0;
   const int ti = atom->type[i], tj = atom->type[j];
-  if (ti >= (int) material.size() || tj >= (int) material.size()) return 0.0;
-  const LSMMaterial &mi = material[ti], &mj = material[tj];
+  if (ti >= (int) hs->material.size() || tj >= (int) hs->material.size()) return 0.0;
+  const LSMMaterial &mi = hs->material[ti], &mj = hs->material[tj];
   if (mi.model != LSM_PAPER || mj.model != LSM_PAPER) return 0.0;
   double **x = atom->x;
   const double delx = x[i][0] - x[j][0], dely = x[i][1] - x[j][1], delz = x[i][2] - x[j][2];

@@ -46,7 +46,7 @@ class BondSPHLSMSpring : public Bond {
 
   void set_material(int itype, const SPHLSM_NS::LSMMaterial &);
   void request_dt(int flag) { dt_flag = flag; }
-  double dt_squared_min() const { return dt2_min; }    // this rank, last compute()
+  virtual double dt_squared_min() { return dt2_min; }    // this rank, last compute()
   double rest_length(int btype) const { return r0[btype]; }
   bool same_material(int t1, int t2) const;
   static constexpr const char *CELL_PROPERTY = "sphlsm_cell";    // i2_ array of corner tags
@@ -54,7 +54,13 @@ class BondSPHLSMSpring : public Bond {
  protected:
   double *r0;            // rest length per bond type
   double *weight;        // stiffness weight per bond type (paper model)
-  std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
+  // host-side containers held by pointer: the /kk form's kernels copy the style, and must copy no container
+  struct HostState {
+    std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
+    std::vector<SPHLSM_NS::phys::Sum3<float, false>> sums_float;    // per-atom force sums, float modes
+    std::vector<SPHLSM_NS::phys::Sum3<float, true>> sums_kahan;
+  };
+  HostState *hs;
   int any_paper, any_cell, any_correction, any_volume, damping;
   int precision;         // SPHLSM_NS::LSMPrecision
   int check_pending;     // 1: verify materials (and rebuild tables) at the next compute()
@@ -76,25 +82,23 @@ class BondSPHLSMSpring : public Bond {
   template <class T, bool COMPENSATED> void compute_cells();
   template <class T, bool COMPENSATED> SPHLSM_NS::phys::Sum3<T, COMPENSATED> *force_sums(int nall);
   template <class T, bool COMPENSATED> void add_force_sums(int nall);
-  std::vector<SPHLSM_NS::phys::Sum3<float, false>> sums_float;    // per-atom force sums, float modes
-  std::vector<SPHLSM_NS::phys::Sum3<float, true>> sums_kahan;
   template <bool COMPENSATED> auto &sum_vector()
   {
-    if constexpr (COMPENSATED) return sums_kahan;
-    else return sums_float;
+    if constexpr (COMPENSATED) return hs->sums_kahan;
+    else return hs->sums_float;
   }
   void report_bad_material(int, int);
 
   // type_of(n, m): atom type of end m (0, 1) of bond n of the bond list
   template <class TypeOf> void check_materials(int nbondlist, TypeOf type_of)
   {
-    const int ntypes = (int) material.size() - 1;
+    const int ntypes = (int) hs->material.size() - 1;
     int missing = 0, mixed = 0;
     for (int n = 0; n < nbondlist && !missing && !mixed; n++) {
       const int t1 = type_of(n, 0), t2 = type_of(n, 1);
-      if (t1 > ntypes || material[t1].model == SPHLSM_NS::LSM_NONE) missing = t1;
-      else if (t2 > ntypes || material[t2].model == SPHLSM_NS::LSM_NONE) missing = t2;
-      else if (material[t1].model != material[t2].model) mixed = t1;
+      if (t1 > ntypes || hs->material[t1].model == SPHLSM_NS::LSM_NONE) missing = t1;
+      else if (t2 > ntypes || hs->material[t2].model == SPHLSM_NS::LSM_NONE) missing = t2;
+      else if (hs->material[t1].model != hs->material[t2].model) mixed = t1;
     }
     report_bad_material(missing, mixed);
   }

@@ -75,8 +75,8 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_tabl
     k_r0.view_host()(t) = r0[t];
     k_weight.view_host()(t) = weight[t];
   }
-  k_material = Kokkos::DualView<LSMMaterial *, DeviceType>("sphlsm/spring:material", material.size());
-  for (std::size_t t = 0; t < material.size(); t++) k_material.view_host()(t) = material[t];
+  k_material = Kokkos::DualView<LSMMaterial *, DeviceType>("sphlsm/spring:material", hs->material.size());
+  for (std::size_t t = 0; t < hs->material.size(); t++) k_material.view_host()(t) = hs->material[t];
   k_r0.modify_host();
   k_weight.modify_host();
   k_material.modify_host();
@@ -151,6 +151,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute(int
   }
 
   dt2_min = BIG;
+  ndt2_paper = ndt2_cells = 0;
   EV_FLOAT ev;
   copymode = 1;
   if (any_paper) compute_paper_kk(ev);
@@ -200,15 +201,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_pap
   if (precision == PREC_FLOAT) launch_paper<PREC_FLOAT>(ev);
   else if (precision == PREC_KAHAN) launch_paper<PREC_KAHAN>(ev);
   else launch_paper<PREC_DOUBLE>(ev);
-
-  if (dt_flag) {
-    auto dt2v = d_dt2;
-    double dt2 = BIG;
-    Kokkos::parallel_reduce(
-        Kokkos::RangePolicy<DeviceType>(0, ncsr),
-        KOKKOS_LAMBDA(const int i, double &m) { m = dt2v(i) < m ? dt2v(i) : m; }, Kokkos::Min<double>(dt2));
-    dt2_min = MIN(dt2_min, dt2);
-  }
+  ndt2_paper = dt_flag ? ncsr : 0;
 }
 
 template <class DeviceType>
@@ -319,7 +312,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   for (int p = d_row(i); p < d_row(i + 1); p++) {
     const int j = d_partner(p);
     const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
-    const auto c = phys::lsm_abs_cosines(delx, dely, delz, sqrt(delx * delx + dely * dely + delz * delz));
+    const auto c = phys::lsm_abs_cosines(delx, dely, delz, phys::math::sqrt(delx * delx + dely * dely + delz * delz));
     sx += c.x;
     sy += c.y;
     sz += c.z;
@@ -352,7 +345,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
     const int j = d_partner(p), bt = d_btype(p);
     const LSMMaterial &mj = d_material(type(j));
     const double delx = x(i, 0) - x(j, 0), dely = x(i, 1) - x(j, 1), delz = x(i, 2) - x(j, 2);
-    const double r = sqrt(delx * delx + dely * dely + delz * delz);
+    const double r = phys::math::sqrt(delx * delx + dely * dely + delz * delz);
     const phys::Vec3<double> sj = mj.correction ? phys::Vec3<double>{d_cosine_sum(j, 0), d_cosine_sum(j, 1), d_cosine_sum(j, 2)} : one;
     const phys::Vec3<double> kgj = {mj.kg[0], mj.kg[1], mj.kg[2]};
     const phys::Vec3<double> bgj = {mj.bg[0], mj.bg[1], mj.bg[2]};
@@ -452,15 +445,30 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cel
   if (precision == PREC_FLOAT) launch_cells<PREC_FLOAT>(ev);
   else if (precision == PREC_KAHAN) launch_cells<PREC_KAHAN>(ev);
   else launch_cells<PREC_DOUBLE>(ev);
+  ndt2_cells = dt_flag ? ncell : 0;
+}
 
-  if (dt_flag && ncell > 0) {
-    auto dt2v = d_celldt2;
-    double dt2 = BIG;
-    Kokkos::parallel_reduce(
-        Kokkos::RangePolicy<DeviceType>(0, ncell),
-        KOKKOS_LAMBDA(const int n, double &m) { m = dt2v(n) < m ? dt2v(n) : m; }, Kokkos::Min<double>(dt2));
-    dt2_min = MIN(dt2_min, dt2);
-  }
+/* ----------------------------------------------------------------------
+   the time-step limit of the last compute(), reduced when asked for: the
+   sub-steps of fix sphlsm/integrate compute the lattice forces hundreds of
+   times between two requests, and a reduction waits for its kernel
+------------------------------------------------------------------------- */
+
+template <class DeviceType> double BondSPHLSMSpringKokkos<DeviceType>::dt_squared_min()
+{
+  if (ndt2_paper > 0) dt2_min = MIN(dt2_min, min_of(d_dt2, ndt2_paper));
+  if (ndt2_cells > 0) dt2_min = MIN(dt2_min, min_of(d_celldt2, ndt2_cells));
+  ndt2_paper = ndt2_cells = 0;
+  return dt2_min;
+}
+
+template <class DeviceType> double BondSPHLSMSpringKokkos<DeviceType>::min_of(Kokkos::View<double *, DeviceType> a, int n)
+{
+  double m = BIG;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int i, double &v) { v = a(i) < v ? a(i) : v; },
+      Kokkos::Min<double>(m));
+  return m;
 }
 
 template <class DeviceType>
@@ -485,10 +493,17 @@ template <class DeviceType>
 template <int DIM, int PREC>
 void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_force(EV_FLOAT &evc)
 {
-  if (any_volume)
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, true>>(0, ncell), *this, evc);
-  else
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, false>>(0, ncell), *this, evc);
+  if (any_volume) launch_cell_force_vol<DIM, PREC, true>(evc);
+  else launch_cell_force_vol<DIM, PREC, false>(evc);
+}
+
+template <class DeviceType>
+template <int DIM, int PREC, bool VOL>
+void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_force_vol(EV_FLOAT &evc)
+{
+  using Policy = Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, VOL>>;
+  if (evflag) Kokkos::parallel_reduce(Policy(0, ncell), *this, evc);
+  else Kokkos::parallel_for(Policy(0, ncell), *this);
 }
 
 /* ----------------------------------------------------------------------

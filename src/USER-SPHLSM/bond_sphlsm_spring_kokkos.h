@@ -56,9 +56,17 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
   template <int DIM, int PREC, bool VOL>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL>, const int &, EV_FLOAT &) const;
+  template <int DIM, int PREC, bool VOL>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL> tag, const int &n) const
+  {
+    EV_FLOAT ev;    // without energy and virial (the sub-steps): a parallel_for, no reduction to wait for
+    (*this)(tag, n, ev);
+  }
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
+  double dt_squared_min() override;
   // public: they launch device lambdas (CUDA forbids extended lambdas in protected or private members)
+  static double min_of(Kokkos::View<double *, DeviceType>, int n);
   void build_rows();
   void compute_paper_kk(EV_FLOAT &);
   void compute_cells_kk(EV_FLOAT &);
@@ -110,6 +118,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename Kokkos::DualView<SPHLSM_NS::LSMMaterial *, DeviceType>::t_dev d_material;
 
   int nlocal, newton_bond, rmass_flag, damping_on, dt_on, correction_on, nc;
+  int ndt2_paper = 0, ndt2_cells = 0;    // rows and cells of the last compute's time-step terms not yet reduced
   int eflag_global_on, eflag_atom_on, vflag_global_on, vflag_atom_on;
 
   void grow_cosine_sum(int) override;
@@ -118,6 +127,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   template <int PREC> void launch_paper(EV_FLOAT &);
   template <int PREC> void launch_cells(EV_FLOAT &);
   template <int DIM, int PREC> void launch_cell_force(EV_FLOAT &);
+  template <int DIM, int PREC, bool VOL> void launch_cell_force_vol(EV_FLOAT &);
 };
 
 }    // namespace LAMMPS_NS

@@ -325,13 +325,13 @@ template <int PHASE> void FixSPHLSMIntegrate::subcycle_solid()
     comm->forward_comm();
     fast_forces();
   }
+  // velocity Verlet, a sub-step's closing half kick merged with the next one's opening half kick
   for (int k = 0; k < m; k++) {
-    sub_kick(0.5 * ds);
-    sub_drift(ds, PHASE == 0 && k == 0 ? -1 : PHASE == 0);
+    sub_kick_drift(k == 0 ? 0.5 * ds : ds, ds, PHASE == 0 && k == 0 ? -1 : PHASE == 0);
     comm->forward_comm();
     fast_forces();
-    sub_kick(0.5 * ds);
   }
+  sub_kick(0.5 * ds);
   sub_restore();
 }
 
@@ -342,7 +342,6 @@ template void FixSPHLSMIntegrate::subcycle_solid<1>();
 
 void FixSPHLSMIntegrate::fast_forces()
 {
-  zero_forces();
   force->bond->compute(0, 0);
   if (force->newton_bond) comm->reverse_comm();
 }
@@ -369,6 +368,14 @@ double FixSPHLSMIntegrate::solid_limit()
 
 /* ---------------------------------------------------------------------- */
 
+void FixSPHLSMIntegrate::zero_lattice_forces()
+{
+  double **f = atom->f;
+  for (const int i : sublist) f[i][0] = f[i][1] = f[i][2] = 0.0;
+  if (force->newton_bond)
+    for (int i = atom->nlocal; i < atom->nlocal + atom->nghost; i++) f[i][0] = f[i][1] = f[i][2] = 0.0;
+}
+
 void FixSPHLSMIntegrate::sub_save()
 {
   const int nlocal = atom->nlocal;
@@ -382,6 +389,7 @@ void FixSPHLSMIntegrate::sub_save()
   sublist.clear();
   for (int i = 0; i < nlocal; i++)
     if (phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) sublist.push_back(i);
+  zero_lattice_forces();
 }
 
 void FixSPHLSMIntegrate::sub_split()
@@ -397,25 +405,37 @@ void FixSPHLSMIntegrate::sub_restart()
   double **v_n = atom->darray[iv_n], **dx = atom->darray[idx];
   for (const int i : sublist)
     for (int d = 0; d < 3; d++) phys::lsm_restart(x[i][d], v[i][d], dx[i][d], v_n[i][d]);
+  zero_lattice_forces();
 }
 
-void FixSPHLSMIntegrate::sub_kick(double c)
+/* ----------------------------------------------------------------------
+   v += c (fslow + f)/m; with DRIFT then x += ds v (track: 1 add the drift
+   to dx, -1 start dx with it, 0 leave dx) and the lattice forces zeroed
+------------------------------------------------------------------------- */
+
+template <int DRIFT> void FixSPHLSMIntegrate::kick(double c, double ds, int track)
 {
-  double **v = atom->v, **f = atom->f;
+  double **x = atom->x, **v = atom->v, **f = atom->f, **dx = atom->darray[idx];
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int *type = atom->type;
   for (const int i : sublist) {
     const double minv = 1.0 / (rmass ? rmass[i] : mass[type[i]]);
-    for (int d = 0; d < 3; d++) phys::lsm_kick(v[i][d], fslow[3 * i + d], f[i][d], minv, c);
+    for (int d = 0; d < 3; d++) {
+      phys::lsm_kick(v[i][d], fslow[3 * i + d], f[i][d], minv, c);
+      if (DRIFT) phys::lsm_drift(x[i][d], dx[i][d], v[i][d], ds, track);
+    }
   }
+  if (DRIFT) zero_lattice_forces();
 }
 
-/* track: 1 add the drift to dx, -1 start dx with it, 0 leave dx */
-void FixSPHLSMIntegrate::sub_drift(double ds, int track)
+void FixSPHLSMIntegrate::sub_kick_drift(double c, double ds, int track)
 {
-  double **x = atom->x, **v = atom->v, **dx = atom->darray[idx];
-  for (const int i : sublist)
-    for (int d = 0; d < 3; d++) phys::lsm_drift(x[i][d], dx[i][d], v[i][d], ds, track);
+  kick<1>(c, ds, track);
+}
+
+void FixSPHLSMIntegrate::sub_kick(double c)
+{
+  kick<0>(c, 0.0, 0);
 }
 
 void FixSPHLSMIntegrate::sub_restore()
@@ -423,13 +443,6 @@ void FixSPHLSMIntegrate::sub_restore()
   double **f = atom->f;
   for (int i = 0; i < atom->nlocal; i++)
     for (int d = 0; d < 3; d++) f[i][d] = fsave[3 * i + d];
-}
-
-void FixSPHLSMIntegrate::zero_forces()
-{
-  const int n = atom->nlocal + (force->newton_bond ? atom->nghost : 0);
-  double **f = atom->f;
-  for (int i = 0; i < n; i++) f[i][0] = f[i][1] = f[i][2] = 0.0;
 }
 
 /* ----------------------------------------------------------------------

@@ -65,18 +65,21 @@ class FixSPHLSMIntegrate : public Fix {
   virtual void corrector();
   template <int PHASE> void advance();
 
-  // solid sub-cycling: the algorithm once (subcycle_solid), its per-atom loops virtual
+  // solid sub-cycling: the algorithm once (subcycle_solid), its per-atom loops virtual, each one pass over the
+  // atoms (one kernel in the /kk form); "f = 0": where the lattice forces that the sub-steps read are summed,
+  // the sub-stepped atoms and, with newton_bond, the ghosts (their forces go home by reverse comm)
   template <int PHASE> void subcycle_solid();
   void fast_forces();
   void update_nsub();
   double solid_limit();
-  virtual void sub_save();               // fsave = f (owned atoms); the list of sub-stepped atoms
+  virtual void sub_save();               // fsave = f (owned atoms), f = 0; the list of sub-stepped atoms
   virtual void sub_split();              // fslow = fsave - f (sub-cycled atoms)
-  virtual void sub_restart();            // x = x - dx, v = v^n (corrector: back to step n)
+  virtual void sub_restart();            // x = x - dx, v = v^n (corrector: back to step n), f = 0
+  virtual void sub_kick_drift(double c, double ds, int track);    // v += c (fslow + f)/m, x += ds v, f = 0
   virtual void sub_kick(double c);       // v += c (fslow + f)/m
-  virtual void sub_drift(double ds, int track);    // x += ds v (and dx += ds v if track)
+  template <int DRIFT> void kick(double c, double ds, int track);
   virtual void sub_restore();            // f = fsave
-  virtual void zero_forces();            // f = 0 on owned (and ghost, with newton_bond) atoms
+  void zero_lattice_forces();
   std::vector<double> fsave, fslow;
   std::vector<int> sublist;              // owned atoms that take the sub-steps (phys::lsm_substepped)
   virtual void compute_dt();

@@ -138,6 +138,11 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::corrector
    fix's subcycle_solid) on the device
 ------------------------------------------------------------------------- */
 
+template <class DeviceType> int FixSPHLSMIntegrateKokkos<DeviceType>::nlattice() const
+{
+  return nsublist + (force->newton_bond ? atom->nghost : 0);
+}
+
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_save()
 {
   atomKK->sync(execution_space, F_MASK | TYPE_MASK | MASK_MASK);
@@ -168,6 +173,12 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_save(
       },
       n);
   nsublist = n;
+  const int ns = nsublist, nlocal_ = nlocal;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nlattice()), KOKKOS_LAMBDA(const int ii) {
+    const int i = ii < ns ? list(ii) : nlocal_ + ii - ns;
+    for (int d = 0; d < 3; d++) f(i, d) = 0.0;
+  });
+  atomKK->modified(execution_space, F_MASK);
 }
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_split()
@@ -194,30 +205,56 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_resto
   atomKK->modified(execution_space, F_MASK);
 }
 
-template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::zero_forces()
-{
-  atomKK->sync(execution_space, F_MASK);
-  auto f = atomKK->k_f.view<DeviceType>();
-  const int n = atom->nlocal + (force->newton_bond ? atom->nghost : 0);
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int i) {
-    for (int d = 0; d < 3; d++) f(i, d) = 0.0;
-  });
-  atomKK->modified(execution_space, F_MASK);
-}
+/* ----------------------------------------------------------------------
+   one kernel each: the sub-stepped atoms' update and the lattice forces
+   zeroed (index ii below nsublist: a sub-stepped atom; above: a ghost)
+------------------------------------------------------------------------- */
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_restart()
 {
-  atomKK->sync(execution_space, X_MASK | V_MASK | DARRAY_MASK);
+  atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | DARRAY_MASK);
   auto x = atomKK->k_x.view<DeviceType>();
   auto v = atomKK->k_v.view<DeviceType>();
+  auto f = atomKK->k_f.view<DeviceType>();
   auto v_n = atomKK->k_darray.view_host()(iv_n).k_view.template view<DeviceType>();
   auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
   auto list = d_sublist;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
-    const int i = list(ii);
-    for (int d = 0; d < 3; d++) phys::lsm_restart(x(i, d), v(i, d), double(dx(i, d)), double(v_n(i, d)));
+  const int ns = nsublist, nlocal = atom->nlocal;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nlattice()), KOKKOS_LAMBDA(const int ii) {
+    const int i = ii < ns ? list(ii) : nlocal + ii - ns;
+    if (ii < ns)
+      for (int d = 0; d < 3; d++) phys::lsm_restart(x(i, d), v(i, d), double(dx(i, d)), double(v_n(i, d)));
+    for (int d = 0; d < 3; d++) f(i, d) = 0.0;
   });
-  atomKK->modified(execution_space, X_MASK | V_MASK);
+  atomKK->modified(execution_space, X_MASK | V_MASK | F_MASK);
+}
+
+template <class DeviceType>
+void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick_drift(double c, double ds, int track)
+{
+  atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RMASS_MASK | DARRAY_MASK);
+  auto x = atomKK->k_x.view<DeviceType>();
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto rmass = atomKK->k_rmass.view<DeviceType>();
+  auto mass = atomKK->k_mass.view<DeviceType>();
+  auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
+  auto fl = d_fslow;
+  auto list = d_sublist;
+  const int rmass_flag = atom->rmass_flag, ns = nsublist, nlocal = atom->nlocal;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nlattice()), KOKKOS_LAMBDA(const int ii) {
+    const int i = ii < ns ? list(ii) : nlocal + ii - ns;
+    if (ii < ns) {
+      const double minv = 1.0 / (rmass_flag ? double(rmass(i)) : double(mass(type(i))));
+      for (int d = 0; d < 3; d++) {
+        phys::lsm_kick(v(i, d), fl(i, d), double(f(i, d)), minv, c);
+        phys::lsm_drift(x(i, d), dx(i, d), double(v(i, d)), ds, track);
+      }
+    }
+    for (int d = 0; d < 3; d++) f(i, d) = 0.0;
+  });
+  atomKK->modified(execution_space, X_MASK | V_MASK | F_MASK | (track ? DARRAY_MASK : 0));
 }
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(double c)
@@ -237,20 +274,6 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_kick(
     for (int d = 0; d < 3; d++) phys::lsm_kick(v(i, d), fl(i, d), double(f(i, d)), minv, c);
   });
   atomKK->modified(execution_space, V_MASK);
-}
-
-template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_drift(double ds, int track)
-{
-  atomKK->sync(execution_space, X_MASK | V_MASK | DARRAY_MASK);
-  auto x = atomKK->k_x.view<DeviceType>();
-  auto v = atomKK->k_v.view<DeviceType>();
-  auto dx = atomKK->k_darray.view_host()(idx).k_view.template view<DeviceType>();
-  auto list = d_sublist;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nsublist), KOKKOS_LAMBDA(const int ii) {
-    const int i = list(ii);
-    for (int d = 0; d < 3; d++) phys::lsm_drift(x(i, d), dx(i, d), double(v(i, d)), ds, track);
-  });
-  atomKK->modified(execution_space, X_MASK | (track ? DARRAY_MASK : 0));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -276,7 +299,7 @@ void FixSPHLSMIntegrateKokkos<DeviceType>::compute_dt_fluid(double &dt_force, do
         const auto &p = props(type(i));
         if (!(mask(i) & bit) || p.role != phys::ROLE_FLUID) return;
         const double m = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
-        const double acc = sqrt(double(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1) + f(i, 2) * f(i, 2))) / m;
+        const double acc = phys::math::sqrt(double(f(i, 0) * f(i, 0) + f(i, 1) * f(i, 1) + f(i, 2) * f(i, 2))) / m;
         const double t = phys::sph_dt_force(h, acc);
         tf = t < tf ? t : tf;
       },

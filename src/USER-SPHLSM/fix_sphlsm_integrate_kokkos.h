@@ -38,10 +38,9 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void sub_save() override;
   void sub_split() override;
   void sub_restart() override;
+  void sub_kick_drift(double, double, int) override;
   void sub_kick(double) override;
-  void sub_drift(double, int) override;
   void sub_restore() override;
-  void zero_forces() override;
 
  protected:
   PairSPHLSMFluidKokkos<DeviceType> *kpair;
@@ -50,6 +49,7 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   Kokkos::View<double *[3], DeviceType> d_fsave, d_fslow;
   Kokkos::View<int *, DeviceType> d_sublist;    // owned atoms that take the sub-steps, nsublist of them
   int nsublist = 0;
+  int nlattice() const;    // nsublist and, with newton_bond, the ghosts: where the lattice forces are zeroed
 };
 
 }    // namespace LAMMPS_NS
