@@ -11,6 +11,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from sphlsm.run import kokkos_args
+
 
 def run_variant(script, args, kk=False, ranks=1, threads=2):
     """Run `script --worker ARGS --logdir TMP [--kk]` (with `threads` OpenMP threads) and return its last JSON line."""
@@ -42,8 +44,7 @@ def parser(doc, worker_value=False):
 
 
 def lammps_args(kk):
-    return ["-nocite", "-screen", "none"] + (["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
-                                             if kk else [])
+    return ["-nocite", "-screen", "none"] + (kokkos_args() if kk else [])
 
 
 def finalize(lib):

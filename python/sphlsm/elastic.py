@@ -19,6 +19,7 @@ import json
 import numpy as np
 
 from . import lattice
+from .run import kokkos_args
 
 AMPLITUDE = 1.0e-5
 VOIGT3 = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
@@ -101,7 +102,7 @@ def measure(E, nu, dim=3, model="cell", n=8, L=0.01, mode="plain"):
         from lammps import lammps
         args = ["-nocite", "-log", "none", "-screen", "none"]
         if mode == "kk":
-            args += ["-k", "on", "t", "2", "-sf", "kk"]
+            args += kokkos_args(2)
         lmp = lammps(cmdargs=args)
         lmp.commands_list(cmds)
         values = {name: lmp.extract_variable(name) for name in names}

@@ -6,13 +6,22 @@ import os
 from pathlib import Path
 
 
+def kokkos_args(threads=None):
+    """The command-line arguments of a /kk run: Kokkos on the device SPHLSM_KOKKOS_DEVICE names (LAMMPS' '-k
+    on' words, e.g. 'g 1' for one GPU of a CUDA build) if set, else on `threads` OpenMP threads (default
+    OMP_NUM_THREADS, else 2)."""
+    device = os.environ.get("SPHLSM_KOKKOS_DEVICE", "").split()
+    spec = device or ["t", str(threads or os.environ.get("OMP_NUM_THREADS", "2"))]
+    return ["-k", "on", *spec, "-sf", "kk"]
+
+
 def instance(mode="plain", log="none", extra=()):
-    """A LAMMPS instance, plain or Kokkos-OpenMP with OMP_NUM_THREADS threads;
+    """A LAMMPS instance, plain or Kokkos (kokkos_args);
     `extra`: more command-line arguments (-var name value ...)."""
     from lammps import lammps
     args = ["-nocite", "-log", str(log), "-screen", "none", *extra]
     if mode == "kk":
-        args += ["-k", "on", "t", os.environ.get("OMP_NUM_THREADS", "2"), "-sf", "kk"]
+        args += kokkos_args()
     return lammps(cmdargs=args)
 
 

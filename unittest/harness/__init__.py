@@ -12,13 +12,15 @@ from pathlib import Path
 
 import numpy as np
 
+from sphlsm.run import kokkos_args
+
 HERE = Path(__file__).resolve().parent
 RUNNER = HERE / "runner.py"
 MODES = ("plain", "kk", "mpi")
 
 MODE_ARGS = {
     "plain": [],
-    "kk": ["-k", "on", "t", "2", "-sf", "kk"],
+    "kk": kokkos_args(2),    # SPHLSM_KOKKOS_DEVICE='g 1': on a GPU (tools/gpu_test.sh)
     "mpi": [],
 }
 MODE_THREADS = {"plain": "1", "kk": "2", "mpi": "1"}
@@ -61,7 +63,7 @@ def run(mode, commands, atoms=(), variables=(), bonds=False, timeout=600, ranks=
     nranks = ranks or MODE_RANKS[mode]
     args, threads = MODE_ARGS[mode], MODE_THREADS[mode]
     if mode == "kk" and nranks > 1:    # 2 cores: one thread per rank
-        args, threads = ["-k", "on", "t", "1", "-sf", "kk"], "1"
+        args, threads = kokkos_args(1), "1"
     job = {"args": args, "commands": list(commands), "atoms": spec,
            "variables": list(variables), "bonds": bonds}
     with tempfile.TemporaryDirectory(prefix="sphlsm-") as tmp:
