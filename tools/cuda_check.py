@@ -103,9 +103,10 @@ PTXAS_SPILL = re.compile(r"(\d+) bytes spill stores, (\d+) bytes spill loads")
 
 def parse(text):
     """Diagnostics of nvcc's output: [{file, line, kind, num, msg, context}] (context: the lines after the
-    diagnostic, where nvcc says from which instantiation it came), and the ptxas summary."""
+    diagnostic, where nvcc says from which instantiation it came), and ptxas' summary of every function
+    compiled for the device: [{function (mangled), registers, spill_stores, spill_loads}]."""
     diags, cur = [], None
-    kernels, spills, regs, func = 0, [], [], None
+    funcs, func = [], None
     for line in text.splitlines():
         m = DIAG.match(line.strip()) or GCC_DIAG.match(line.strip())
         if m:
@@ -118,15 +119,22 @@ def parse(text):
             cur["context"].append(line.strip())
         f = PTXAS_FUNC.search(line)
         if f:
-            func = f.group(1)
-        r = PTXAS_REGS.search(line)
-        if r:
-            kernels += 1
-            regs.append(int(r.group(1)))
+            func = {"function": f.group(1), "registers": None, "spill_stores": 0, "spill_loads": 0}
+            funcs.append(func)
         s = PTXAS_SPILL.search(line)
-        if s and (int(s.group(1)) or int(s.group(2))):
-            spills.append({"function": func, "stores": int(s.group(1)), "loads": int(s.group(2))})
-    return diags, {"functions": kernels, "max_registers": max(regs) if regs else None, "spills": spills}
+        if s and func is not None:
+            func["spill_stores"], func["spill_loads"] = int(s.group(1)), int(s.group(2))
+        r = PTXAS_REGS.search(line)
+        if r and func is not None:
+            func["registers"] = int(r.group(1))
+    return diags, funcs
+
+
+def ptxas_summary(funcs):
+    """Kernels (functions with a register count), the largest register count, and those that spill."""
+    kernels = [f for f in funcs if f["registers"] is not None]
+    return {"kernels": len(kernels), "max_registers": max((f["registers"] for f in kernels), default=None),
+            "spilling": [f for f in kernels if f["spill_stores"] or f["spill_loads"]], "functions": kernels}
 
 
 def ours(path):
@@ -152,7 +160,8 @@ def compile_one(args, source, outdir):
         "source": source.name, "returncode": proc.returncode, "wall_s": round(wall, 1),
         "peak_mib": round(usage.ru_maxrss / 1024),
         "object_bytes": obj.stat().st_size if obj.exists() and proc.returncode == 0 else None,
-        "diagnostics": diags, "ptxas": ptx if args.ptxas else None, "log": str(outdir / (source.stem + ".log")),
+        "diagnostics": diags, "ptxas": ptxas_summary(ptx) if args.ptxas else None,
+        "log": str(outdir / (source.stem + ".log")),
     }
 
 
@@ -182,6 +191,10 @@ def main():
             results.append(r)
             print(f"  {r['source']:36s} {'ok' if r['returncode'] == 0 else 'FAILED':6s} {r['wall_s']:7.1f} s"
                   f"  {len(r['diagnostics'])} diagnostics", flush=True)
+            if r["ptxas"]:
+                p = r["ptxas"]
+                print(f"    ptxas: {p['kernels']} kernels, at most {p['max_registers']} registers, "
+                      f"{len(p['spilling'])} spill", flush=True)
     results.sort(key=lambda r: r["source"])
 
     failures = []
