@@ -25,6 +25,7 @@
 #include "neighbor.h"
 
 #include "sphlsm_physics.h"
+#include "sphlsm_restart.h"
 
 #include <cmath>
 #include <cstring>
@@ -371,15 +372,16 @@ void BondSPHLSMSpring::settings(int narg, char **arg)
 
 void BondSPHLSMSpring::write_restart_settings(FILE *fp)
 {
-  fwrite(&precision, sizeof(int), 1, fp);
+  write_restart_header(fp, RESTART_VERSION);
+  write_field(fp, precision);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void BondSPHLSMSpring::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &precision, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&precision, 1, MPI_INT, 0, world);
+  read_restart_header(lmp, fp, RESTART_VERSION, "Bond style sphlsm/spring");
+  read_field(lmp, fp, precision);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -426,6 +428,8 @@ void BondSPHLSMSpring::init_style()
 {
   check_pending = 1;
   cell_stamp = -1;
+  static const char *const precisions[] = {"double", "float", "kahan"};
+  if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: bond_style sphlsm/spring precision {}\n", precisions[precision]);
 }
 
 /* ----------------------------------------------------------------------
@@ -482,6 +486,7 @@ double BondSPHLSMSpring::equilibrium_distance(int i)
 
 void BondSPHLSMSpring::write_restart(FILE *fp)
 {
+  write_restart_settings(fp);    // the settings (precision) travel too, as a pair style's do
   fwrite(&r0[1], sizeof(double), atom->nbondtypes, fp);
   fwrite(&weight[1], sizeof(double), atom->nbondtypes, fp);
 }
@@ -490,6 +495,7 @@ void BondSPHLSMSpring::write_restart(FILE *fp)
 
 void BondSPHLSMSpring::read_restart(FILE *fp)
 {
+  read_restart_settings(fp);
   allocate();
   if (comm->me == 0) {
     utils::sfread(FLERR, &r0[1], sizeof(double), atom->nbondtypes, fp, nullptr, error);

@@ -27,6 +27,7 @@
 #include "update.h"
 
 #include "sphlsm_physics.h"
+#include "sphlsm_restart.h"
 
 #include <cmath>
 #include <cstring>
@@ -580,11 +581,12 @@ double FixSPHLSMIntegrate::compute_vector(int n)
 
 void FixSPHLSMIntegrate::write_restart(FILE *fp)
 {
-  const double list[3] = {double(phase), dt_full, move_t0};
+  double list[5] = {0.0, 0.0, double(phase), dt_full, move_t0};
+  restart_list_header(list, RESTART_VERSION);
   if (comm->me == 0) {
     const int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
+    fwrite(list, sizeof(double), 5, fp);
   }
 }
 
@@ -593,9 +595,10 @@ void FixSPHLSMIntegrate::write_restart(FILE *fp)
 void FixSPHLSMIntegrate::restart(char *buf)
 {
   const auto *list = (double *) buf;
-  phase = static_cast<int>(list[0]);
-  dt_full = list[1];
-  move_t0 = list[2];
+  check_restart_list(error, list, RESTART_VERSION, fmt::format("Fix {} {}", style, id));
+  phase = static_cast<int>(list[2]);
+  dt_full = list[3];
+  move_t0 = list[4];
 }
 
 /* ----------------------------------------------------------------------

@@ -37,6 +37,7 @@ class FixSPHLSMIntegrate : public Fix {
   void reset_dt() override;
 
   enum { DT_STEP, DT_FORCE, DT_ACOUSTIC, DT_VISCOUS, DT_SOLID, NSUB, NDT };
+  static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: phase, dt, motion origin without a header
 
  protected:
   double epsilon_xsph;       // XSPH coefficient

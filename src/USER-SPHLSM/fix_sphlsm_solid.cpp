@@ -26,6 +26,7 @@
 #include "update.h"
 
 #include "sphlsm_physics.h"
+#include "sphlsm_restart.h"
 
 #include <cmath>
 #include <cstdint>
@@ -503,7 +504,8 @@ double FixSPHLSMSolid::compute_array(int i, int j)
 
 void FixSPHLSMSolid::write_restart(FILE *fp)
 {
-  std::vector<double> list;
+  std::vector<double> list(2);
+  restart_list_header(list.data(), RESTART_VERSION);
   list.push_back(computed);
   list.push_back(atom->ntypes);
   list.insert(list.end(), stats, stats + NSTATS);
@@ -520,6 +522,8 @@ void FixSPHLSMSolid::write_restart(FILE *fp)
 void FixSPHLSMSolid::restart(char *buf)
 {
   const auto *list = (double *) buf;
+  check_restart_list(error, list, RESTART_VERSION, fmt::format("Fix {} {}", style, id));
+  list += 2;
   const int ntypes = static_cast<int>(list[1]);
   if (ntypes != atom->ntypes) {
     error->warning(FLERR, "Fix sphlsm/solid: restart has {} atom types, now {}: constants are recomputed", ntypes, atom->ntypes);

@@ -21,6 +21,7 @@ namespace LAMMPS_NS {
 
 class FixSPHLSMSolid : public Fix {
  public:
+  static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: the list without a header
   FixSPHLSMSolid(class LAMMPS *, int, char **);
   ~FixSPHLSMSolid() override;
   void post_constructor() override;

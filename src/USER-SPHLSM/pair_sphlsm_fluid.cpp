@@ -14,6 +14,7 @@
 #include "pair_sphlsm_fluid.h"
 
 #include "sphlsm_dispatch.h"
+#include "sphlsm_restart.h"
 #include "sphlsm_row.h"
 
 #include "atom.h"
@@ -546,6 +547,7 @@ void PairSPHLSMFluid::init_checks()
     rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
                    : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
                                                   : 0.0;
+  if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: {}\n", settings_line());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -609,26 +611,49 @@ void PairSPHLSMFluid::read_restart(FILE *fp)
 
 void PairSPHLSMFluid::write_restart_settings(FILE *fp)
 {
-  fwrite(&params, sizeof(params), 1, fp);
-  fwrite(&extrapolate, sizeof(int), 1, fp);
-  fwrite(gravity, sizeof(double), 3, fp);
-  fwrite(&half_list, sizeof(int), 1, fp);
+  write_restart_header(fp, RESTART_VERSION);
+  for (const int *v : {&params.kernel, &params.viscosity, &params.diffusion, &params.repulsion, &params.precision,
+                       &extrapolate, &half_list})
+    write_field(fp, *v);
+  for (const double *v : {&params.h, &params.nu0, &params.alpha, &params.delta, &params.eta2, &params.rep_d,
+                          &params.rep_r0sq, &gravity[0], &gravity[1], &gravity[2]})
+    write_field(fp, *v);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   the fields in write_restart_settings' order; the dimension, 1/h, the
+   kernel's norm (init_style) and XSPH (fix sphlsm/integrate) are derived
+------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) {
-    utils::sfread(FLERR, &params, sizeof(params), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &extrapolate, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, gravity, sizeof(double), 3, fp, nullptr, error);
-    utils::sfread(FLERR, &half_list, sizeof(int), 1, fp, nullptr, error);
-  }
-  MPI_Bcast(&params, sizeof(params), MPI_CHAR, 0, world);
-  MPI_Bcast(&extrapolate, 1, MPI_INT, 0, world);
-  MPI_Bcast(gravity, 3, MPI_DOUBLE, 0, world);
-  MPI_Bcast(&half_list, 1, MPI_INT, 0, world);
+  read_restart_header(lmp, fp, RESTART_VERSION, "Pair style sphlsm/fluid");
+  for (int *v : {&params.kernel, &params.viscosity, &params.diffusion, &params.repulsion, &params.precision,
+                 &extrapolate, &half_list})
+    read_field(lmp, fp, *v);
+  for (double *v : {&params.h, &params.nu0, &params.alpha, &params.delta, &params.eta2, &params.rep_d,
+                    &params.rep_r0sq, &gravity[0], &gravity[1], &gravity[2]})
+    read_field(lmp, fp, *v);
+  nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
+}
+
+/* ----------------------------------------------------------------------
+   the settings as the pair_style command that makes them (logged at init:
+   what a run, or a run from a restart file, computes with)
+------------------------------------------------------------------------- */
+
+std::string PairSPHLSMFluid::settings_line() const
+{
+  static const char *const kernels[] = {"wendland", "cubic"}, *const precisions[] = {"double", "float", "kahan"};
+  std::string line = fmt::format("pair_style sphlsm/fluid {:.15g} kernel {}", params.h, kernels[params.kernel]);
+  if (params.viscosity == phys::VISC_LAMINAR) line += fmt::format(" viscosity laminar {:.15g}", params.nu0);
+  else if (params.viscosity == phys::VISC_ARTIFICIAL) line += fmt::format(" viscosity artificial {:.15g}", params.alpha);
+  else line += " viscosity none";
+  line += fmt::format(" delta {:.15g}", params.delta);
+  if (params.repulsion) line += fmt::format(" repulsion {:.15g} {:.15g}", params.rep_d, sqrt(params.rep_r0sq));
+  if (extrapolate)
+    line += fmt::format(" interface extrapolate {:.15g} {:.15g} {:.15g}", gravity[0], gravity[1], gravity[2]);
+  return line + fmt::format(" neigh {} precision {}", half_list ? "half" : "full", precisions[params.precision]);
 }
 
 /* ---------------------------------------------------------------------- */

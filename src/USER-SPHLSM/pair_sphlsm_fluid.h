@@ -64,6 +64,7 @@ class PairSPHLSMFluid : public Pair {
   virtual void sync_arrays_host() {}    // Kokkos form: make the arrays above current on the host
 
  protected:
+  static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: the raw parameter struct
   SPHLSM_NS::phys::FluidParams<double> params;
   double *rho0, *c0, *gamma;     // per type
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
@@ -107,6 +108,7 @@ class PairSPHLSMFluid : public Pair {
   void allocate();
   void init_checks();
   std::string type_coeffs(int) const;
+  std::string settings_line() const;
   virtual void grow_arrays(int);
   void check_packed_size(int n);    // the packed arrays' int indices (phys::sph_packed_index)
   void eos_all(int nall);
