@@ -6,6 +6,7 @@ of harness.coupled (periodic water around a soft lattice block, no gravity).
 The coupled scenes with gravity and walls (stiff, light, heavy, fast bodies)
 are in test_hard_scenes.py."""
 
+import re
 import random
 
 import numpy as np
@@ -141,6 +142,30 @@ def test_deterministic(mode):
     b = harness.run(mode, cmds, atoms=ATOMS).check()
     for k in ("x", "v", "d_rho", "type"):
         assert np.array_equal(a[k], b[k]), k
+
+
+# ---------------------------------------------------------------------------
+# Input that once passed silently and gave NaN positions a few steps on: a mass or a density of 0.  Each ends
+# in an error naming the atom, its type and what to set.  (Numbers LAMMPS cannot read, 1e400 or a NaN
+# variable, LAMMPS itself refuses.)
+
+@pytest.mark.parametrize("case, message", [
+    ("mass keep", r"Fix sphlsm/solid(/kk)? solid: atom \d+ \(type 1\) has mass 0: with 'mass keep' its atoms keep the "
+                  r"masses they have: set them \('set type T mass M': per-atom masses are on"),
+    ("no fluid mass", r"Fix sphlsm/integrate(/kk)?: atom \d+ \(type 3\) has mass 0: every atom it moves needs a mass > 0 "
+                      r"\(per-atom masses are on"),
+    ("no density", r"Fix sphlsm/integrate(/kk)?: atom \d+ \(type 3\) has density d_rho 0: an SPH particle needs a density "
+                   r"> 0 \(set it with 'set type 3 d_rho RHO', e.g. its rest density 1000\)"),
+])
+def test_zero_or_infinite_input_is_an_error(case, message, mode):
+    cmds = closed_box(steps=2)
+    edit = {"mass keep": lambda c: c.replace("mass lumped", "mass keep"),
+            "no fluid mass": lambda c: None if c.startswith("set group fluid mass") else c,
+            "no density": lambda c: c.replace("set group all d_rho", "set group solid d_rho")}[case]
+    edited = [e for e in map(edit, cmds) if e is not None]
+    assert edited != cmds
+    res = harness.run(mode, edited)
+    assert res.error is not None and re.search(message, res.error), res.error
 
 
 # ---------------------------------------------------------------------------

@@ -26,6 +26,8 @@
 #include "pair_sphlsm_fluid.h"
 #include "update.h"
 
+#include "sphlsm_checks.h"
+#include "sphlsm_params.h"
 #include "sphlsm_physics.h"
 #include "sphlsm_restart.h"
 
@@ -73,13 +75,13 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       else {
         variable_dt = 0;
         dt_full = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (dt_full <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate dt must be auto or > 0, got {}", dt_full);
+        if (!positive_finite(dt_full)) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate dt must be auto or > 0, got {}", dt_full);
       }
       iarg += 2;
     } else if (strcmp(arg[iarg], "dtmin") == 0 || strcmp(arg[iarg], "dtmax") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix sphlsm/integrate {}", arg[iarg]), error);
       const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (value <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate {} must be > 0, got {}", arg[iarg], value);
+      if (!positive_finite(value)) error->all(FLERR, iarg + 1, "Fix sphlsm/integrate {} must be > 0, got {}", arg[iarg], value);
       if (strcmp(arg[iarg], "dtmin") == 0) dtmin = value;
       else dtmax = value;
       iarg += 2;
@@ -202,11 +204,39 @@ void FixSPHLSMIntegrate::init()
 
 void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
+  check_atoms();
   if (movebit) setup_motion();
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
   update_nsub();
+}
+
+/* ----------------------------------------------------------------------
+   every atom it moves has a mass > 0, every SPH particle a density > 0,
+   both finite: else NaN positions a few steps on (a division by 0), so an
+   error that names the first such atom and what to set
+------------------------------------------------------------------------- */
+
+void FixSPHLSMIntegrate::check_atoms()
+{
+  const double *rho = atom->dvector[irho];
+  enum { MASS, DENSITY };
+  const BadAtom bad = first_bad_atom(lmp, groupbit, [&](int i, double &value) {
+    value = atom_mass(atom, i);
+    if (!positive_finite(value)) return int(MASS);
+    value = rho[i];
+    return pair->role(atom->type[i]) != phys::ROLE_NONE && !positive_finite(value) ? int(DENSITY) : -1;
+  });
+  if (bad.tag == 0) return;
+  if (bad.what == MASS)
+    error->all(FLERR, "Fix {}: atom {} (type {}) has mass {}: every atom it moves needs a mass > 0 ({})", style,
+               bad.tag, bad.type, bad.value, atom->rmass_flag ?
+               "per-atom masses are on, and 'mass' of a type is ignored: set them with 'set type T mass M', or for a "
+               "body with fix sphlsm/solid mass lumped" : "set it with 'mass T M'");
+  error->all(FLERR, "Fix {}: atom {} (type {}) has density d_rho {}: an SPH particle needs a density > 0 (set it "
+             "with 'set type {} d_rho RHO', e.g. its rest density {})", style, bad.tag, bad.type, bad.value, bad.type,
+             pair->rest_density(bad.type));
 }
 
 /* ---------------------------------------------------------------------- */

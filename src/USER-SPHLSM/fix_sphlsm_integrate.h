@@ -61,6 +61,7 @@ class FixSPHLSMIntegrate : public Fix {
   int ix0;                   // per-atom positions at the origin
   double now() const;        // simulation time at the end of the current LAMMPS step
   void setup_motion();
+  void check_atoms();
 
   virtual void predictor();
   virtual void corrector();

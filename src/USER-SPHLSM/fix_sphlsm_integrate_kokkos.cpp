@@ -55,6 +55,7 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 
 template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::setup(int vflag)
 {
+  atomKK->sync(Host, TYPE_MASK | MASK_MASK | TAG_MASK | RMASS_MASK | DVECTOR_MASK);    // check_atoms
   if (movebit) atomKK->sync(Host, X_MASK | V_MASK | MASK_MASK | DARRAY_MASK);
   FixSPHLSMIntegrate::setup(vflag);
   if (movebit) atomKK->modified(Host, X_MASK | V_MASK | DARRAY_MASK);

@@ -25,6 +25,8 @@
 #include "pair.h"
 #include "update.h"
 
+#include "sphlsm_checks.h"
+#include "sphlsm_params.h"
 #include "sphlsm_physics.h"
 #include "sphlsm_restart.h"
 
@@ -95,7 +97,7 @@ FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
         if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, fmt::format("fix sphlsm/solid material {}", key), error);
         const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
         if (strcmp(key, "E") == 0) {
-          if (val <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material E (Young's modulus) must be > 0, got {}", val);
+          if (!positive_finite(val)) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material E (Young's modulus) must be > 0, got {}", val);
           m.E = val;
           have_E = 1;
         } else if (strcmp(key, "nu") == 0) {
@@ -104,7 +106,7 @@ FixSPHLSMSolid::FixSPHLSMSolid(LAMMPS *lmp, int narg, char **arg) :
           m.nu = val;
           have_nu = 1;
         } else if (strcmp(key, "rho") == 0) {
-          if (val <= 0.0) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material rho (density) must be > 0, got {}", val);
+          if (!positive_finite(val)) error->all(FLERR, iarg + 1, "Fix sphlsm/solid material rho (density) must be > 0, got {}", val);
           m.rho = val;
           have_rho = 1;
         } else {
@@ -208,6 +210,7 @@ void FixSPHLSMSolid::init()
       error->all(FLERR, "Fix sphlsm/solid damping of type {} requires 'comm_modify vel yes'", t);
 
   if (!computed) lattice_setup();
+  if (!lumped_mass) check_masses();
 
   for (int t = 1; t <= atom->ntypes; t++) {
     if (!material[t].set) continue;
@@ -228,6 +231,25 @@ void FixSPHLSMSolid::init()
     spring->set_material(t, m);
   }
   spring->request_dt(1);
+}
+
+/* ----------------------------------------------------------------------
+   mass keep: the body's atoms keep their masses, which must be set (> 0):
+   a mass of 0 gives a time step of 0 (Eq. 25) and NaN positions
+------------------------------------------------------------------------- */
+
+void FixSPHLSMSolid::check_masses()
+{
+  sync_lattice_to_host();
+  const BadAtom bad = first_bad_atom(lmp, groupbit, [&](int i, double &value) {
+    value = atom_mass(atom, i);
+    return positive_finite(value) ? -1 : 0;
+  });
+  if (bad.tag != 0)
+    error->all(FLERR, "Fix {} {}: atom {} (type {}) has mass {}: with 'mass keep' its atoms keep the masses they have: "
+               "set them ({}), or use 'mass lumped'", style, id, bad.tag, bad.type, bad.value,
+               atom->rmass_flag ? "'set type T mass M': per-atom masses are on, and 'mass' of a type is ignored"
+                                : "'mass T M'");
 }
 
 /* ----------------------------------------------------------------------

@@ -57,6 +57,7 @@ class FixSPHLSMSolid : public Fix {
   std::string id_cellfix;            // fix property/atom holding the cells, if we made it
 
   void lattice_setup();
+  void check_masses();
   virtual void sync_lattice_to_host() {}
   virtual void mark_mass_modified() {}
   virtual void mark_cells_modified() {}

@@ -14,6 +14,7 @@
 #include "pair_sphlsm_fluid.h"
 
 #include "sphlsm_dispatch.h"
+#include "sphlsm_params.h"
 #include "sphlsm_restart.h"
 #include "sphlsm_row.h"
 
@@ -292,7 +293,7 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
 {
   if (narg < 1) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid", error);
   params.h = utils::numeric(FLERR, arg[0], false, lmp);
-  if (params.h <= 0.0) error->all(FLERR, "Pair style sphlsm/fluid smoothing length h must be > 0, got {}", params.h);
+  if (!positive_finite(params.h)) error->all(FLERR, "Pair style sphlsm/fluid smoothing length h must be > 0, got {}", params.h);
   params.kernel = phys::KERNEL_WENDLAND;
   params.viscosity = phys::VISC_LAMINAR;
   params.nu0 = 1.0e-6;
@@ -438,14 +439,14 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
                  "[ambient Pa]");
     rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
     c0_one = utils::numeric(FLERR, arg[3], false, lmp);
-    if (rho0_one <= 0.0) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
-    if (c0_one <= 0.0) error->all(FLERR, 3, "Pair_coeff sphlsm/fluid speed of sound c0 must be > 0, got {}", c0_one);
+    if (!positive_finite(rho0_one)) error->all(FLERR, 2, "Pair_coeff sphlsm/fluid rest density rho0 must be > 0, got {}", rho0_one);
+    if (!positive_finite(c0_one)) error->all(FLERR, 3, "Pair_coeff sphlsm/fluid speed of sound c0 must be > 0, got {}", c0_one);
     int iarg = 4;
     while (iarg < narg) {
       if (strcmp(arg[iarg], "gamma") == 0) {
         if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid gamma", error);
         gamma_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (gamma_one <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid gamma must be > 0, got {}", gamma_one);
+        if (!positive_finite(gamma_one)) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid gamma must be > 0, got {}", gamma_one);
         iarg += 2;
       } else if (strcmp(arg[iarg], "boundary") == 0) {
         boundary = true;
@@ -453,14 +454,14 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
       } else if (strcmp(arg[iarg], "solid") == 0) {
         if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid solid", error);
         const double rho_s = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (rho_s <= 0.0) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid solid density must be > 0, got {}", rho_s);
+        if (!positive_finite(rho_s)) error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid solid density must be > 0, got {}", rho_s);
         solid = true;
         scale_one = rho0_one / rho_s;
         iarg += 2;
       } else if (strcmp(arg[iarg], "volume") == 0) {
         if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_coeff sphlsm/fluid volume", error);
         volume_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (volume_one <= 0.0)
+        if (!positive_finite(volume_one))
           error->all(FLERR, iarg + 1, "Pair_coeff sphlsm/fluid volume must be > 0 (the volume a particle stands for, "
                      "e.g. L^3 of its lattice), got {}", volume_one);
         iarg += 2;

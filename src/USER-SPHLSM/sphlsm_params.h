@@ -10,7 +10,16 @@
 #ifndef LMP_SPHLSM_PARAMS_H
 #define LMP_SPHLSM_PARAMS_H
 
+#include <cmath>
+
 namespace SPHLSM_NS {
+
+/// An input value that must be a positive number: > 0 and finite (1e400 parses as infinity, and
+/// infinity passes a test for > 0).
+inline bool positive_finite(double v)
+{
+  return v > 0.0 && std::isfinite(v);
+}
 
 /// Elastic model of an atom type: none, the seed's (Eqs. 5-16), or the
 /// calibrated per-cell model (springs per cell + volumetric term).

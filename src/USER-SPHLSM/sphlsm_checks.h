@@ -1,0 +1,63 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-LSM plugin for LAMMPS.
+   This software is distributed under the GNU General Public License.
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Checks of per-atom input that would otherwise turn into NaN a few steps
+   on (a mass or a density of 0): the first offending atom, on every rank,
+   for an error->all that names it.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SPHLSM_CHECKS_H
+#define LMP_SPHLSM_CHECKS_H
+
+#include "atom.h"
+#include "comm.h"
+#include "lammps.h"
+
+#include <mpi.h>
+
+namespace SPHLSM_NS {
+
+struct BadAtom {
+  LAMMPS_NS::tagint tag;    ///< 0: none
+  int type, what;           ///< what: the check's own code of what is wrong
+  double value;
+};
+
+/// Among the owned atoms of groupbit, the one of the smallest ID for which check(i, value) returns a code >= 0
+/// (and sets value), as every rank sees it.
+template <class Check> BadAtom first_bad_atom(LAMMPS_NS::LAMMPS *lmp, int groupbit, Check check)
+{
+  LAMMPS_NS::Atom *atom = lmp->atom;
+  double info[3] = {0.0, 0.0, 0.0};    // type, code, value
+  struct {
+    double tag;
+    int rank;
+  } mine = {1.0e300, lmp->comm->me}, first;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit) || double(atom->tag[i]) >= mine.tag) continue;
+    double value = 0.0;
+    const int what = check(i, value);
+    if (what < 0) continue;
+    mine.tag = double(atom->tag[i]);
+    info[0] = atom->type[i];
+    info[1] = what;
+    info[2] = value;
+  }
+  MPI_Allreduce(&mine, &first, 1, MPI_DOUBLE_INT, MPI_MINLOC, lmp->world);
+  if (first.tag >= 1.0e300) return {0, 0, -1, 0.0};
+  MPI_Bcast(info, 3, MPI_DOUBLE, first.rank, lmp->world);
+  return {static_cast<LAMMPS_NS::tagint>(first.tag), static_cast<int>(info[0]), static_cast<int>(info[1]), info[2]};
+}
+
+/// An atom's mass: per-atom if LAMMPS has them, else its type's.
+inline double atom_mass(const LAMMPS_NS::Atom *atom, int i)
+{
+  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
+
+}    // namespace SPHLSM_NS
+
+#endif
