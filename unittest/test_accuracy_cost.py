@@ -12,12 +12,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "bench"))
 
 import accuracy_cost  # noqa: E402
+import harness  # noqa: E402
 
 
 def test_quick_report(tmp_path):
     report = tmp_path / "accuracy-cost.md"
     proc = subprocess.run([sys.executable, str(ROOT / "bench/accuracy_cost.py"), "--quick", "--report", str(report),
-                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=1800)
+                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=harness.scaled(1800))
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     data = json.loads((tmp_path / "accuracy_cost.json").read_text())
     assert set(data["cases"]) == set(accuracy_cost.CASES)

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import harness
+
 ROOT = Path(__file__).resolve().parents[1]
 DRIVER = ROOT / "examples/boxdrop/boxdrop.py"
 # Ma = 0.05: an impact raises the density by about U/c0 (water hammer), 10 % at the example's Ma = 0.1
@@ -37,7 +39,7 @@ def run_scene(name, mode, tmp_path):
     out = tmp_path / name
     cmd = [sys.executable, str(DRIVER), *BASE, *args, "--tend", str(tend), "--average", str(tend / 4),
            "--mode", mode, "--out", str(out)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=harness.scaled(900))
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
     return {m["name"].rsplit("_rhos", 1)[0]: m for m in json.loads((out / "summary.json").read_text())["metrics"]}
 
@@ -99,7 +101,6 @@ def blade_scene(steps=BLADE_STEPS):
 
 
 def test_soft_body_onto_rotating_blade(mode):
-    import harness
     from sphlsm.geometry import body_cells, inside
     atoms = ["x", "v", "type", "rmass", "d_rho"]
     start = harness.run(mode, blade_scene(0), atoms=atoms, variables=["px", "py", "nb"]).check()
@@ -167,7 +168,6 @@ def skin_scene(steps):
 
 
 def test_thin_skin_layer(mode):
-    import harness
     from sphlsm.geometry import body_cells, inside
     atoms = ["x", "v", "type", "rmass", "d_rho"]
     start = harness.run(mode, skin_scene(0), atoms=atoms, variables=["nb", "emech"]).check()
@@ -198,7 +198,7 @@ def test_aluminium_plate_under_water(mode, tmp_path):
         pytest.skip("the example drivers run on one rank")
     proc = subprocess.run([sys.executable, str(ROOT / "examples/plate/plate.py"), "--dp", "0.025", "--tend", "0.05",
                            "--window", "0.025", "0.05", "--mode", mode, "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=900)
+                          capture_output=True, text=True, timeout=harness.scaled(900))
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
     m = {x["name"]: x for x in json.loads((tmp_path / "summary.json").read_text())["metrics"]}
     assert m["stable"]["value"] == 1.0 and m["mass_dev"]["value"] == 0.0

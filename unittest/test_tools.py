@@ -87,6 +87,7 @@ def test_coupling_bench_quick(tmp_path):
     for label, d in b["detail"].items():
         assert d["n_sphlsm"] > 0, f"{label}: the box never touched the water, nothing was measured"
         assert all(t > 0 for t in d["s_per_step"].values())
-        # differences of noisy timings: finite and a fraction, not a sign
-        assert -0.5 < d["reassignment_fraction"] < 1 and -0.5 < d["sphlsm_terms_fraction"] < 1
-        assert -0.5 < d["extrapolation_fraction"] < 1
+        # differences of two runs' timings over one's: finite; on a loaded machine their size and sign are noise
+        # (-0.74 once, with another build on the second core), so their value is the bench's output, not a test
+        for k in ("reassignment_fraction", "sphlsm_terms_fraction", "extrapolation_fraction"):
+            assert math.isfinite(d[k]), (k, d[k])

@@ -84,7 +84,7 @@ def short_run(mode, tmp_path, extra=()):
     out = tmp_path / mode
     cmd = [sys.executable, str(EXAMPLE / "whale_turbine.py"), "--quick", "--tend", "0.03", "--check", "0.01",
            "--mode", mode, "--out", str(out), *extra]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=harness.scaled(900))
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
     return {m["name"]: m for m in json.loads((out / "summary.json").read_text())["metrics"]}, out
 
@@ -94,7 +94,7 @@ def test_scene_short_run(mode, tmp_path):
         # the driver runs on one rank: on 2 ranks, the input script itself on the data file it writes
         out = tmp_path / "mpi"
         proc = subprocess.run([sys.executable, str(EXAMPLE / "whale_turbine.py"), "--quick", "--build-only",
-                               "--out", str(out)], capture_output=True, text=True, timeout=300)
+                               "--out", str(out)], capture_output=True, text=True, timeout=harness.scaled(300))
         assert proc.returncode == 0, proc.stderr[-2000:]
         scn = json.loads((out / "scene.json").read_text())
         cmds = [f'variable {k} index "{v}"' for k, v in scn["variables"].items()]

@@ -31,6 +31,36 @@ class LammpsError(AssertionError):
     pass
 
 
+# Timeouts guard against a hung job, not against a slow machine: each is a quiet machine's allowance times
+# how much slower this one runs now, from a small fixed job timed once a test session, plain and (whose
+# threads wait for each other at every kernel, so that a loaded machine slows it most) Kokkos on 2 threads.
+CALIBRATION_S = {"plain": 0.95, "kk": 0.9}    # its wall times (s) on a quiet 2-core machine: 0.93-0.97, 0.86-0.91
+CALIBRATION = ["units si", "dimension 3", "boundary p p p", "atom_style atomic", "lattice sc 0.01",
+               "region box block 0 20 0 20 0 20", "create_box 1 box", "create_atoms 1 box", "mass 1 0.001",
+               "fix rho all property/atom d_rho ghost yes", "set group all d_rho 1000", "pair_style sphlsm/fluid 0.015",
+               "pair_coeff * * 1000 20", "comm_modify vel yes", "fix sph all sphlsm/integrate dt 1e-5", "run 100"]
+
+
+def time_scale():
+    """How many times slower than a quiet machine this one runs (at least 1): the calibration job's wall time
+    over CALIBRATION_S, the larger of the plain and the kk ratio, measured once and kept in SPHLSM_TIME_SCALE
+    for the processes the tests start."""
+    if "SPHLSM_TIME_SCALE" not in os.environ:
+        import time
+        scale = 1.0
+        for mode in ("plain", "kk") if have_kokkos() else ("plain",):
+            t0 = time.perf_counter()
+            run(mode, CALIBRATION, timeout=3600).check()
+            scale = max(scale, (time.perf_counter() - t0) / CALIBRATION_S[mode])
+        os.environ["SPHLSM_TIME_SCALE"] = repr(scale)
+    return float(os.environ["SPHLSM_TIME_SCALE"])
+
+
+def scaled(seconds):
+    """A timeout of `seconds` on a quiet machine, on this one."""
+    return seconds * time_scale()
+
+
 @dataclass
 class Result:
     mode: str
@@ -51,9 +81,11 @@ class Result:
         return self
 
 
-def run(mode, commands, atoms=(), variables=(), bonds=False, timeout=600, ranks=None):
+def run(mode, commands, atoms=(), variables=(), bonds=False, timeout=None, ranks=None):
     """Run `commands` (list of LAMMPS commands) in `mode`; gather `atoms`
-    ([(name, count)] or names with count 3 for x/v/f and 1 otherwise)."""
+    ([(name, count)] or names with count 3 for x/v/f and 1 otherwise); timeout: seconds (default 600 on a
+    quiet machine, scaled)."""
+    timeout = timeout or scaled(600)
     spec = []
     for a in atoms:
         if isinstance(a, str):
