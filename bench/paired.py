@@ -31,13 +31,13 @@ HERE = Path(__file__).resolve()
 sys.path.insert(0, str(HERE.parent))
 
 import common  # noqa: E402
-import fluid  # noqa: E402
+import fluid_block  # noqa: E402
 
 
 def worker(n, steps, kk, pair_args, integ_args, log, peer=False):
     from lammps import lammps
     lmp = lammps(cmdargs=common.lammps_args(kk) + ["-log", log])
-    lmp.commands_list(fluid.block(n, peer, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
+    lmp.commands_list(fluid_block.block(n, peer, pair_args, integ_args) + ["thermo 0", "run 0", f"run {steps}"])
     lib = lmp.lib
     lmp.close()
     common.finalize(lib)
@@ -46,7 +46,7 @@ def worker(n, steps, kk, pair_args, integ_args, log, peer=False):
 def log_time(log, timer="Pair"):
     """The Pair time (timer "Pair") or the loop time ("Loop") of a run's log."""
     if timer == "Loop":
-        return fluid.loop_time(log)[0]
+        return fluid_block.loop_time(log)[0]
     return float(re.findall(r"^Pair\s*\|\s*([\d.eE+-]+)", Path(log).read_text(), re.M)[-1])
 
 

@@ -101,10 +101,15 @@ def test_patch_test(mode):
     assert np.abs(st - st.mean(axis=0)).max() <= 1e-10 * np.abs(st).max()
 
 
+def harness_values(mode, cmds, names):
+    """sphlsm.elastic.measure's runner: each job in a process of its own (one Kokkos configuration each)."""
+    return harness.run(mode, cmds, variables=names).check().variables
+
+
 @pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
 def test_effective_moduli_3d(mode, nu):
     from sphlsm.elastic import measure
-    out = measure(E=1.0e7, nu=nu, dim=3, mode=mode)
+    out = measure(E=1.0e7, nu=nu, dim=3, mode=mode, run=harness_values)
     assert out["E_eff"] == pytest.approx(1.0e7, rel=1e-3)
     assert out["nu_eff"] == pytest.approx(nu, abs=1e-3)
 
@@ -114,7 +119,7 @@ def test_effective_moduli_2d(mode, nu):
     """Square lattice, plane strain: k_axial = 2 k_diag per unit thickness
     and the area term reproduce E and nu."""
     from sphlsm.elastic import measure
-    out = measure(E=1.0e7, nu=nu, dim=2, mode=mode)
+    out = measure(E=1.0e7, nu=nu, dim=2, mode=mode, run=harness_values)
     assert out["E_eff"] == pytest.approx(1.0e7, rel=1e-3)
     assert out["nu_eff"] == pytest.approx(nu, abs=1e-3)
     assert out["anisotropy"] < 1e-3

@@ -91,23 +91,24 @@ def fit(values, E=None, nu=None, dim=3, L=0.01):
     return out
 
 
-def measure(E, nu, dim=3, model="cell", n=8, L=0.01, mode="plain"):
-    """Run the measurement (through the test harness' modes if available)."""
+def run_here(mode, cmds, names):
+    """The values of the variables `names` after `cmds`, in a LAMMPS instance of this process."""
+    from lammps import lammps
+    args = ["-nocite", "-log", "none", "-screen", "none"]
+    if mode == "kk":
+        args += kokkos_args(2)
+    lmp = lammps(cmdargs=args)
+    lmp.commands_list(cmds)
+    values = {name: lmp.extract_variable(name) for name in names}
+    lmp.close()
+    return values
+
+
+def measure(E, nu, dim=3, model="cell", n=8, L=0.01, mode="plain", run=run_here):
+    """Run the measurement; run(mode, cmds, names) returns the variables' values (default: in this process;
+    the tests pass one that runs each job in a process of its own)."""
     cmds, names = commands(E, nu, dim=dim, n=n, L=L, model=model)
-    try:
-        import harness
-        res = harness.run(mode, cmds, variables=names).check()
-        values = res.variables
-    except ImportError:
-        from lammps import lammps
-        args = ["-nocite", "-log", "none", "-screen", "none"]
-        if mode == "kk":
-            args += kokkos_args(2)
-        lmp = lammps(cmdargs=args)
-        lmp.commands_list(cmds)
-        values = {name: lmp.extract_variable(name) for name in names}
-        lmp.close()
-    return fit(values, E, nu, dim=dim, L=L)
+    return fit(run(mode, cmds, names), E, nu, dim=dim, L=L)
 
 
 def main():

@@ -34,7 +34,6 @@
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
 
-static constexpr double BIG = 1.0e300;
 
 static inline phys::Vec3<double> vec(const double *a)
 {
@@ -290,29 +289,23 @@ template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
   for (int n = 0; n < ncell; n++) {
     const int *corner = cell_corner[n];
     phys::Vec3<T> xc[8], vc[8], fc[8];
-    phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
-    double ba = 0.0, bd = 0.0, mmin = BIG;
+    phys::CellMaterial cm;
     for (int c = 0; c < cell_nc; c++) {
       const int i = corner[c];
       // corners relative to corner 0, so that float keeps the cell's detail
       xc[c] = {T(x[i][0] - x[corner[0]][0]), T(x[i][1] - x[corner[0]][1]), T(x[i][2] - x[corner[0]][2])};
       vc[c] = damping ? phys::Vec3<T>{T(v[i][0]), T(v[i][1]), T(v[i][2])} : phys::Vec3<T>{T(0), T(0), T(0)};
-      const LSMMaterial &m = mat[type[i]];
-      cc.k_axial += m.cell_k[0] * inv_nc;    // a cell takes the mean of its corners' materials
-      cc.k_diag += m.cell_k[1] * inv_nc;
-      cc.k_vol += m.cell_k[2] * inv_nc;
-      ba += m.cell_b[0] * inv_nc;
-      bd += m.cell_b[1] * inv_nc;
-      mmin = MIN(mmin, rmass ? rmass[i] : mass[type[i]]);
+      cm.add_corner(mat[type[i]], rmass ? rmass[i] : mass[type[i]], cell_nc);
     }
     const double L = mat[type[corner[0]]].L;
-    const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
+    const phys::CellConstants<T> ct = {T(cm.k.k_axial), T(cm.k.k_diag), T(cm.k.k_vol)};
+    const T ba = T(cm.b_axial), bd = T(cm.b_diag);
     // the volumetric term costs nothing where no material has one (nu = 1/4)
     const auto out = cell_dim == 3
-        ? (any_volume ? phys::lsm_cell_forces<T, 3, true>(xc, vc, ct, T(ba), T(bd), T(L), fc)
-                      : phys::lsm_cell_forces<T, 3, false>(xc, vc, ct, T(ba), T(bd), T(L), fc))
-        : (any_volume ? phys::lsm_cell_forces<T, 2, true>(xc, vc, ct, T(ba), T(bd), T(L), fc)
-                      : phys::lsm_cell_forces<T, 2, false>(xc, vc, ct, T(ba), T(bd), T(L), fc));
+        ? (any_volume ? phys::lsm_cell_forces<T, 3, true>(xc, vc, ct, ba, bd, T(L), fc)
+                      : phys::lsm_cell_forces<T, 3, false>(xc, vc, ct, ba, bd, T(L), fc))
+        : (any_volume ? phys::lsm_cell_forces<T, 2, true>(xc, vc, ct, ba, bd, T(L), fc)
+                      : phys::lsm_cell_forces<T, 2, false>(xc, vc, ct, ba, bd, T(L), fc));
     for (int c = 0; c < cell_nc; c++) add_force(f, sum, corner[c], fc[c].x, fc[c].y, fc[c].z);
     if (evflag) {
       // a cell is computed once, by the rank owning corner 0 (local)
@@ -325,7 +318,7 @@ template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
           for (int k = 0; k < 6; k++) vatom[corner[c]][k] += out.virial[k] * inv_nc;
       }
     }
-    if (dt_flag) dt2 = MIN(dt2, 0.5 * mmin / phys::lsm_cell_stiffness_bound(cc, L, cell_dim));
+    if (dt_flag) dt2 = MIN(dt2, cm.dt_squared(L, cell_dim));
   }
   dt2_min = MIN(dt2_min, dt2);
 }

@@ -63,7 +63,7 @@ class BondSPHLSMSpring : public Bond {
   HostState *hs;
   int any_paper, any_cell, any_correction, any_volume, damping;
   static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: the precision alone, without the coeffs' section
-  int precision;         // SPHLSM_NS::LSMPrecision
+  int precision;         // SPHLSM_NS::Precision
   int check_pending;     // 1: verify materials (and rebuild tables) at the next compute()
 
   double **cosine_sum;   // paper model: sum_b |cos(theta_ab)_d| per atom [nmax][3]

@@ -27,7 +27,6 @@
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
 
-static constexpr double BIG = 1.0e300;
 
 /* ---------------------------------------------------------------------- */
 
@@ -518,25 +517,17 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
   constexpr int NC = 1 << DIM;
   phys::Vec3<T> xc[NC], vc[NC], fc[NC];
-  phys::CellConstants<double> cc = {0.0, 0.0, 0.0};
-  double ba = 0.0, bd = 0.0, mmin = BIG;
+  phys::CellMaterial cm;
   for (int c = 0; c < NC; c++) {
     const int i = d_cell(n, c), i0 = d_cell(n, 0);
     // corners relative to corner 0, so that float keeps the cell's detail
     xc[c] = {T(x(i, 0) - x(i0, 0)), T(x(i, 1) - x(i0, 1)), T(x(i, 2) - x(i0, 2))};
     vc[c] = damping_on ? phys::Vec3<T>{T(v(i, 0)), T(v(i, 1)), T(v(i, 2))} : phys::Vec3<T>{T(0), T(0), T(0)};
-    const LSMMaterial &m = d_material(type(i));
-    cc.k_axial += m.cell_k[0] / NC;    // a cell takes the mean of its corners' materials
-    cc.k_diag += m.cell_k[1] / NC;
-    cc.k_vol += m.cell_k[2] / NC;
-    ba += m.cell_b[0] / NC;
-    bd += m.cell_b[1] / NC;
-    const double mi = rmass_flag ? double(rmass(i)) : double(mass(type(i)));
-    mmin = mi < mmin ? mi : mmin;
+    cm.add_corner(d_material(type(i)), rmass_flag ? double(rmass(i)) : double(mass(type(i))), NC);
   }
   const double L = d_material(type(d_cell(n, 0))).L;
-  const phys::CellConstants<T> ct = {T(cc.k_axial), T(cc.k_diag), T(cc.k_vol)};
-  const auto out = phys::lsm_cell_forces<T, DIM, VOL>(xc, vc, ct, T(ba), T(bd), T(L), fc);
+  const phys::CellConstants<T> ct = {T(cm.k.k_axial), T(cm.k.k_diag), T(cm.k.k_vol)};
+  const auto out = phys::lsm_cell_forces<T, DIM, VOL>(xc, vc, ct, T(cm.b_axial), T(cm.b_diag), T(L), fc);
   for (int c = 0; c < NC; c++) {
     d_cellf(8 * n + c, 0) = fc[c].x;
     d_cellf(8 * n + c, 1) = fc[c].y;
@@ -546,7 +537,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   for (int k = 0; k < 6; k++) d_cellv(n, k) = out.virial[k];
   ev.evdwl += out.energy;
   for (int k = 0; k < 6; k++) ev.v[k] += out.virial[k];
-  if (dt_on) d_celldt2(n) = 0.5 * mmin / phys::lsm_cell_stiffness_bound(cc, L, DIM);
+  if (dt_on) d_celldt2(n) = cm.dt_squared(L, DIM);
 }
 
 /* ----------------------------------------------------------------------

@@ -38,7 +38,6 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace SPHLSM_NS;
 
-static constexpr double BIG = 1.0e300;
 
 /* ---------------------------------------------------------------------- */
 

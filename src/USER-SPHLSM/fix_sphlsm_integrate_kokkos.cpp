@@ -21,7 +21,6 @@
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
 
-static constexpr double BIG = 1.0e300;
 static constexpr uint64_t READ = X_MASK | V_MASK | F_MASK | TYPE_MASK | MASK_MASK | RMASS_MASK | DVECTOR_MASK | DARRAY_MASK;
 static constexpr uint64_t WRITTEN = X_MASK | V_MASK | DVECTOR_MASK | DARRAY_MASK;
 

@@ -39,7 +39,6 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace SPHLSM_NS;
 
-static constexpr double BIG = 1.0e300;
 static constexpr double LATTICE_TOL = 0.01;    // allowed offset from the lattice, in units of L
 // per-type columns of the global array
 enum { C_KINIT, C_KGX, C_KGY, C_KGZ, C_BINIT, C_BGX, C_BGY, C_BGZ, C_KAXIAL, C_KDIAG, C_KVOL, C_BAXIAL, C_BDIAG, NCONST };

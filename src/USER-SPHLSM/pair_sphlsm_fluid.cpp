@@ -44,7 +44,7 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0, 0.0, 0.0, phys::PREC_DOUBLE};
+            0, 0.0, 0.0, PREC_DOUBLE};
   extrapolate = 0;
   half_list = default_half_list();
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -115,7 +115,7 @@ void PairSPHLSMFluid::grow_arrays(int n)
   memory->create(acc, phys::SPH_NACC * nmax, "pair:acc");
   memory->destroy(packed);
   memory->destroy(packed_f);
-  if (params.precision == phys::PREC_DOUBLE) memory->create(packed, phys::SPH_NPACK * nmax, "pair:packed");
+  if (params.precision == PREC_DOUBLE) memory->create(packed, phys::SPH_NPACK * nmax, "pair:packed");
   else memory->create(packed_f, phys::SPH_NPACK * nmax, "pair:packed_f");
 }
 
@@ -133,7 +133,7 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
   comm->forward_comm(this);
   eos_all(nall);
   if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
-    if (params.precision == phys::PREC_DOUBLE) extrapolate_solids<double>();
+    if (params.precision == PREC_DOUBLE) extrapolate_solids<double>();
     else extrapolate_solids<float>();
     comm->forward_comm(this);
     for (int i = 0; i < nall; i++)
@@ -252,7 +252,7 @@ void PairSPHLSMFluid::pack_atom(int i)
   double row[phys::SPH_NPACK];
   soundspeed[i] = phys::sph_pack(row, atom->x[i], atom->v[i], rho[i], roles[t], rho0[t], c0[t], gamma[t],
                                  rmass ? rmass[i] : atom->mass[t], mass_scale[t], fixed_mass[t]);
-  const bool single = params.precision != phys::PREC_DOUBLE;
+  const bool single = params.precision != PREC_DOUBLE;
   for (int k = 0; k < phys::SPH_NPACK; k++) {
     const long at = phys::sph_packed_index(long(nmax), i, k);
     if (single) packed_f[at] = float(row[k]);
@@ -299,7 +299,7 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.nu0 = 1.0e-6;
   params.diffusion = phys::DIFF_NONE;
   params.repulsion = 0;
-  params.precision = phys::PREC_DOUBLE;
+  params.precision = PREC_DOUBLE;
   nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
   params.rep_d = params.rep_r0sq = 0.0;
   extrapolate = 0;
@@ -374,9 +374,9 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(arg[iarg], "precision") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid precision", error);
-      if (strcmp(arg[iarg + 1], "double") == 0) params.precision = phys::PREC_DOUBLE;
-      else if (strcmp(arg[iarg + 1], "float") == 0) params.precision = phys::PREC_FLOAT;
-      else if (strcmp(arg[iarg + 1], "kahan") == 0) params.precision = phys::PREC_KAHAN;
+      if (strcmp(arg[iarg + 1], "double") == 0) params.precision = PREC_DOUBLE;
+      else if (strcmp(arg[iarg + 1], "float") == 0) params.precision = PREC_FLOAT;
+      else if (strcmp(arg[iarg + 1], "kahan") == 0) params.precision = PREC_KAHAN;
       else
         error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid precision must be double, float or kahan, got {}",
                    arg[iarg + 1]);
@@ -753,5 +753,5 @@ void *PairSPHLSMFluid::extract(const char *str, int &dim)
 double PairSPHLSMFluid::memory_usage()
 {
   return Pair::memory_usage() + (6.0 + 6.0 + phys::SPH_NACC) * nmax * sizeof(double) +
-         phys::SPH_NPACK * nmax * (params.precision == phys::PREC_DOUBLE ? sizeof(double) : sizeof(float));
+         phys::SPH_NPACK * nmax * (params.precision == PREC_DOUBLE ? sizeof(double) : sizeof(float));
 }

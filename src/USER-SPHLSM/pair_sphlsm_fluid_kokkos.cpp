@@ -93,7 +93,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::grow_arrays(
   d_viscmax = k_viscmax.template view<DeviceType>();
   d_soundspeed = k_soundspeed.template view<DeviceType>();
   // the packed rows in the pair loop's arithmetic only
-  const bool single = params.precision != phys::PREC_DOUBLE;
+  const bool single = params.precision != PREC_DOUBLE;
   npacked = nmax;
   d_packed = decltype(d_packed)("sphlsm/fluid:packed", single ? 0 : phys::SPH_NPACK * npacked);
   d_packed_f = decltype(d_packed_f)("sphlsm/fluid:packed_f", single ? phys::SPH_NPACK * npacked : 0);
@@ -227,7 +227,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
       d_near = decltype(d_near)("sphlsm/fluid:near", nchunk * chunk_stride);
       d_stage = decltype(d_stage)("sphlsm/fluid:stage", nchunk * phys::SPH_NSTAGE * chunk_stride);
     }
-    if (params.precision == phys::PREC_FLOAT && (long) d_stage_f.extent(0) < nchunk * phys::SPH_NSTAGE * chunk_stride)
+    if (params.precision == PREC_FLOAT && (long) d_stage_f.extent(0) < nchunk * phys::SPH_NSTAGE * chunk_stride)
       d_stage_f = decltype(d_stage_f)("sphlsm/fluid:stage_f", nchunk * phys::SPH_NSTAGE * chunk_stride);
   }
   // a GPU's kernels take the optional terms at run time (phys::SPH_DEVICE_TERMS), and have no half-list form

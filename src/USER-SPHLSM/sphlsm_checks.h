@@ -15,6 +15,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "lammps.h"
+#include "sphlsm_params.h"
 
 #include <mpi.h>
 
@@ -35,7 +36,7 @@ template <class Check> BadAtom first_bad_atom(LAMMPS_NS::LAMMPS *lmp, int groupb
   struct {
     double tag;
     int rank;
-  } mine = {1.0e300, lmp->comm->me}, first;
+  } mine = {BIG, lmp->comm->me}, first;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit) || double(atom->tag[i]) >= mine.tag) continue;
     double value = 0.0;
@@ -47,7 +48,7 @@ template <class Check> BadAtom first_bad_atom(LAMMPS_NS::LAMMPS *lmp, int groupb
     info[2] = value;
   }
   MPI_Allreduce(&mine, &first, 1, MPI_DOUBLE_INT, MPI_MINLOC, lmp->world);
-  if (first.tag >= 1.0e300) return {0, 0, -1, 0.0};
+  if (first.tag >= BIG) return {0, 0, -1, 0.0};
   MPI_Bcast(info, 3, MPI_DOUBLE, first.rank, lmp->world);
   return {static_cast<LAMMPS_NS::tagint>(first.tag), static_cast<int>(info[0]), static_cast<int>(info[1]), info[2]};
 }

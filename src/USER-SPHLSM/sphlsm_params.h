@@ -25,9 +25,12 @@ inline bool positive_finite(double v)
 /// calibrated per-cell model (springs per cell + volumetric term).
 enum LSMModel { LSM_NONE = 0, LSM_PAPER = 1, LSM_CELL = 2 };
 
-/// How forces are evaluated and summed per particle: double, float, or float
-/// with compensated summation (the seed's choice on the GPU).
-enum LSMPrecision { PREC_DOUBLE = 0, PREC_FLOAT = 1, PREC_KAHAN = 2 };
+/// How forces are evaluated and summed per particle, by the fluid pair and the lattice bond alike: double,
+/// float, or float with compensated summation (the seed's choice on the GPU).
+enum Precision { PREC_DOUBLE = 0, PREC_FLOAT = 1, PREC_KAHAN = 2 };
+
+/// "No limit" of a time step or its square, and "none yet" of a smallest value.
+constexpr double BIG = 1.0e300;
 
 /// Everything the lattice forces need to know about one atom type.
 struct LSMMaterial {

@@ -28,6 +28,8 @@
 #define SPHLSM_INLINE inline
 #endif
 
+#include "sphlsm_params.h"
+
 #include <cmath>
 #include <type_traits>
 
@@ -311,6 +313,27 @@ namespace phys {
     return T(2) * c.k_axial + T(2) * math::fabs(c.k_vol) / T(3);
   }
 
+  /// A cell's constants and damping: the mean of its corners' materials (add_corner for each of its nc
+  /// corners), and its time-step term of Eq. 25, the squared oscillation time of its stiffest connection
+  /// between its lightest corner's mass and an equal one: (m_min/2) / lsm_cell_stiffness_bound.
+  struct CellMaterial {
+    CellConstants<double> k = {0.0, 0.0, 0.0};
+    double b_axial = 0.0, b_diag = 0.0, mmin = BIG;
+    SPHLSM_INLINE void add_corner(const LSMMaterial &m, double mass, int nc)
+    {
+      k.k_axial += m.cell_k[0] / nc;
+      k.k_diag += m.cell_k[1] / nc;
+      k.k_vol += m.cell_k[2] / nc;
+      b_axial += m.cell_b[0] / nc;
+      b_diag += m.cell_b[1] / nc;
+      mmin = mass < mmin ? mass : mmin;
+    }
+    SPHLSM_INLINE double dt_squared(double L, int dim) const
+    {
+      return 0.5 * mmin / lsm_cell_stiffness_bound(k, L, dim);
+    }
+  };
+
 
   /* ======================================================================
      Weakly-compressible SPH (seed section II, as in DualSPHysics)
@@ -502,10 +525,9 @@ namespace phys {
     T hinv, norm;   ///< 1/h and the kernel's alpha_D
     int repulsion;  ///< 1: wall repulsion between fluid and boundary particles (sph_repulsion)
     T rep_d, rep_r0sq;  ///< its strength D (m^2/s^2) and range r0^2
-    int precision;  ///< PREC_DOUBLE, PREC_FLOAT or PREC_KAHAN: the pair loop's arithmetic (sph_fluid_row)
+    int precision;  ///< Precision (sphlsm_params.h): the pair loop's arithmetic (sph_fluid_row)
   };
 
-  enum SPHPrecision { PREC_DOUBLE = 0, PREC_FLOAT = 1, PREC_KAHAN = 2 };
 
   /// The same parameters in another scalar type (the float pair loops).
   template <class U, class T> inline FluidParams<U> fluid_params_as(const FluidParams<T> &p)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <type_traits>
 
+using namespace SPHLSM_NS;
 using namespace SPHLSM_NS::phys;
 
 static int failures = 0, checks = 0;
