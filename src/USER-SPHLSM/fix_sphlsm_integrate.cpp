@@ -26,7 +26,7 @@
 #include "pair_sphlsm_fluid.h"
 #include "update.h"
 
-#include "sphlsm_checks.h"
+#include "sphlsm_util.h"
 #include "sphlsm_params.h"
 #include "sphlsm_physics.h"
 #include "sphlsm_restart.h"
@@ -571,14 +571,7 @@ void FixSPHLSMIntegrate::combine_dt(double dt_force, double dt_acoustic)
 
 void FixSPHLSMIntegrate::set_timestep(double dt)
 {
-  if (0.5 * dt == update->dt) return;
-  update->update_time();
-  update->dt = 0.5 * dt;
-  update->dt_default = 0;
-  if (force->pair) force->pair->reset_dt();
-  for (const auto &ifix : modify->get_fix_list())
-    if (ifix != this) ifix->reset_dt();
-  output->reset_dt();
+  if (0.5 * dt != update->dt) set_lammps_timestep(lmp, 0.5 * dt, this);    // not this fix: reset_dt() sets dt_full
 }
 
 /* ---------------------------------------------------------------------- */

@@ -25,7 +25,7 @@
 #include "pair.h"
 #include "update.h"
 
-#include "sphlsm_checks.h"
+#include "sphlsm_util.h"
 #include "sphlsm_params.h"
 #include "sphlsm_physics.h"
 #include "sphlsm_restart.h"
@@ -484,14 +484,7 @@ void FixSPHLSMSolid::end_of_step()
 
 void FixSPHLSMSolid::reset_timestep(double dt)
 {
-  if (dt >= BIG || dt == update->dt) return;
-  update->update_time();
-  update->dt = dt;
-  update->dt_default = 0;
-  if (utils::strmatch(update->integrate_style, "^respa")) update->integrate->reset_dt();
-  if (force->pair) force->pair->reset_dt();
-  for (const auto &ifix : modify->get_fix_list()) ifix->reset_dt();
-  output->reset_dt();
+  if (dt < BIG && dt != update->dt) set_lammps_timestep(lmp, dt);
 }
 
 /* ----------------------------------------------------------------------

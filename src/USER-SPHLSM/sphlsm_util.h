@@ -4,18 +4,26 @@
 ------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   Checks of per-atom input that would otherwise turn into NaN a few steps
-   on (a mass or a density of 0): the first offending atom, on every rank,
-   for an error->all that names it.
+   Host-side helpers the styles share: checks of per-atom input that would
+   otherwise turn into NaN a few steps on (a mass or a density of 0), and
+   setting LAMMPS' time step.
 ------------------------------------------------------------------------- */
 
-#ifndef LMP_SPHLSM_CHECKS_H
-#define LMP_SPHLSM_CHECKS_H
+#ifndef LMP_SPHLSM_UTIL_H
+#define LMP_SPHLSM_UTIL_H
 
 #include "atom.h"
 #include "comm.h"
+#include "fix.h"
+#include "force.h"
+#include "integrate.h"
 #include "lammps.h"
+#include "modify.h"
+#include "output.h"
+#include "pair.h"
 #include "sphlsm_params.h"
+#include "update.h"
+#include "utils.h"
 
 #include <mpi.h>
 
@@ -57,6 +65,21 @@ template <class Check> BadAtom first_bad_atom(LAMMPS_NS::LAMMPS *lmp, int groupb
 inline double atom_mass(const LAMMPS_NS::Atom *atom, int i)
 {
   return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
+
+/// LAMMPS' time step set to dt as fix dt/reset does: the time so far kept, then every style that caches it told
+/// (r-RESPA, the pair, every fix but `skip`, the output).
+inline void set_lammps_timestep(LAMMPS_NS::LAMMPS *lmp, double dt, const LAMMPS_NS::Fix *skip = nullptr)
+{
+  LAMMPS_NS::Update *update = lmp->update;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (LAMMPS_NS::utils::strmatch(update->integrate_style, "^respa")) update->integrate->reset_dt();
+  if (lmp->force->pair) lmp->force->pair->reset_dt();
+  for (const auto &ifix : lmp->modify->get_fix_list())
+    if (ifix != skip) ifix->reset_dt();
+  lmp->output->reset_dt();
 }
 
 }    // namespace SPHLSM_NS
