@@ -207,6 +207,25 @@ def test_plain_style_in_a_kokkos_run(style, message):
     assert res.error is not None and message in res.error, res.error
 
 
+@pytest.mark.parametrize("case, message", [
+    ("solid timestep", "Fix sphlsm/solid timestep yes: fix sphlsm/integrate sets the time step (it takes the solid's "
+                       "elastic limit): drop 'timestep yes'"),
+    ("dt/reset", "Fix sphlsm/integrate sets the time step (dt auto or dt value): remove fix dt/reset"),
+])
+def test_one_time_step_owner(case, message):
+    """LAMMPS' time step has one owner: fix sphlsm/integrate when it is there,
+    else fix sphlsm/solid timestep yes or LAMMPS' fix dt/reset."""
+    cmds = closed_box(steps=2)
+    if case == "solid timestep":
+        edited = [c + " timestep yes" if c.startswith("fix solid ") else c for c in cmds]
+    else:
+        at = next(i for i, c in enumerate(cmds) if c.startswith("fix sph "))
+        edited = [*cmds[:at + 1], "fix reset all dt/reset 1 NULL 1.0e-4 0.001", *cmds[at + 1:]]
+    assert edited != cmds
+    res = harness.run("plain", edited)
+    assert res.error is not None and message in res.error, res.error
+
+
 def test_special_bonds_that_drop_pairs():
     """special_bonds with a 0 weight would take bonded pairs out of the pair
     list (a clamp joined to its body loses their SPH interaction): an error."""

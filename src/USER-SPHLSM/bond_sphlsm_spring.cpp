@@ -537,6 +537,8 @@ double BondSPHLSMSpring::single(int btype, double rsq, int i, int j, double &ffo
 
 void *BondSPHLSMSpring::extract(const char *str, int &dim)
 {
+  dim = -1;
+  if (strcmp(str, LatticeModel::NAME) == 0) return static_cast<void *>(static_cast<LatticeModel *>(this));
   dim = 1;
   if (strcmp(str, "r0") == 0) return (void *) r0;
   if (strcmp(str, "weight") == 0) return (void *) weight;

@@ -13,6 +13,7 @@ BondStyle(sphlsm/spring,BondSPHLSMSpring);
 #define LMP_BOND_SPHLSM_SPRING_H
 
 #include "bond.h"
+#include "sphlsm_model.h"
 #include "sphlsm_params.h"
 #include "sphlsm_physics.h"
 
@@ -20,7 +21,7 @@ BondStyle(sphlsm/spring,BondSPHLSMSpring);
 
 namespace LAMMPS_NS {
 
-class BondSPHLSMSpring : public Bond {
+class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
  public:
   BondSPHLSMSpring(class LAMMPS *);
   ~BondSPHLSMSpring() override;
@@ -42,14 +43,12 @@ class BondSPHLSMSpring : public Bond {
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
-  // what fix sphlsm/solid sets and reads
-
-  void set_material(int itype, const SPHLSM_NS::LSMMaterial &);
-  void request_dt(int flag) { dt_flag = flag; }
-  virtual double dt_squared_min() { return dt2_min; }    // this rank, last compute()
-  double rest_length(int btype) const { return r0[btype]; }
-  bool same_material(int t1, int t2) const;
-  static constexpr const char *CELL_PROPERTY = "sphlsm_cell";    // i2_ array of corner tags
+  // SPHLSM_NS::LatticeModel: what fix sphlsm/solid sets and the fixes read (found by name through extract)
+  void set_material(int itype, const SPHLSM_NS::LSMMaterial &) override;
+  void request_dt(int flag) override { dt_flag = flag; }
+  double dt_squared_min() override { return dt2_min; }    // this rank, last compute()
+  double rest_length(int btype) const override { return r0[btype]; }
+  bool same_material(int t1, int t2) const override;
 
  protected:
   double *r0;            // rest length per bond type

@@ -23,7 +23,6 @@
 #include "modify.h"
 #include "output.h"
 #include "pair.h"
-#include "pair_sphlsm_fluid.h"
 #include "update.h"
 
 #include "sphlsm_util.h"
@@ -43,7 +42,7 @@ using namespace SPHLSM_NS;
 
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
-    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), pair(nullptr), subcycle(0), solidbit(0), nsub(1), movebit(0),
+    phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), fluid(nullptr), subcycle(0), solidbit(0), nsub(1), movebit(0),
     motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, move_t0(-1.0), ix0(-1)
 {
   scalar_flag = 1;
@@ -153,9 +152,10 @@ int FixSPHLSMIntegrate::setmask()
 
 void FixSPHLSMIntegrate::init()
 {
-  pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
-  if (!pair) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
-  pair->set_xsph(epsilon_xsph > 0.0);    // the pair sums XSPH only if it is used
+  fluid = find_fluid_model(lmp);
+  if (!fluid) error->all(FLERR, "Fix sphlsm/integrate requires pair_style sphlsm/fluid");
+  if (!modify->get_fix_by_style("^dt/reset").empty())
+    error->all(FLERR, "Fix sphlsm/integrate sets the time step (dt auto or dt value): remove fix dt/reset");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix sphlsm/integrate cannot be used with run_style respa");
   int flag, cols;
@@ -181,7 +181,7 @@ void FixSPHLSMIntegrate::init()
     // its atoms must be boundary particles: the integrator moves no others by a prescribed motion
     int bad = 0, anybad = 0;
     for (int i = 0; i < atom->nlocal; i++)
-      if ((atom->mask[i] & movebit) && (!(atom->mask[i] & groupbit) || !pair->is_boundary(atom->type[i]))) bad = 1;
+      if ((atom->mask[i] & movebit) && (!(atom->mask[i] & groupbit) || !fluid->is_boundary(atom->type[i]))) bad = 1;
     MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
     if (anybad)
       error->all(FLERR, "Fix sphlsm/integrate rotate/linear/wiggle: group {} must hold boundary particles (pair_coeff ... boundary) "
@@ -225,7 +225,7 @@ void FixSPHLSMIntegrate::check_atoms()
     value = atom_mass(atom, i);
     if (!positive_finite(value)) return int(MASS);
     value = rho[i];
-    return pair->role(atom->type[i]) != phys::ROLE_NONE && !positive_finite(value) ? int(DENSITY) : -1;
+    return fluid->role(atom->type[i]) != phys::ROLE_NONE && !positive_finite(value) ? int(DENSITY) : -1;
   });
   if (bad.tag == 0) return;
   if (bad.what == MASS)
@@ -235,7 +235,7 @@ void FixSPHLSMIntegrate::check_atoms()
                "body with fix sphlsm/solid mass lumped" : "set it with 'mass T M'");
   error->all(FLERR, "Fix {}: atom {} (type {}) has density d_rho {}: an SPH particle needs a density > 0 (set it "
              "with 'set type {} d_rho RHO', e.g. its rest density {})", style, bad.tag, bad.type, bad.value, bad.type,
-             pair->rest_density(bad.type));
+             fluid->rest_density(bad.type));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -285,7 +285,8 @@ void FixSPHLSMIntegrate::end_of_step()
 
 template <int PHASE> void FixSPHLSMIntegrate::advance()
 {
-  pair->sync_arrays_host();
+  const FluidModel::Results res = fluid->host_results();
+  const FluidTypeProps *props = fluid->type_table();
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
@@ -304,24 +305,24 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
     const int t = type[i];
-    const bool has_rho = pair->role(t) != phys::ROLE_NONE;    // fluid, boundary and SPH-LSM types
+    const bool has_rho = props[t].role != phys::ROLE_NONE;    // fluid, boundary and SPH-LSM types
     if (PHASE == 0) {
       for (int d = 0; d < 3; d++) v_n[i][d] = v[i][d];
       rho_n[i] = rho[i];
-      if (has_rho) rho[i] += 0.5 * dt * pair->drho[i];
+      if (has_rho) rho[i] += 0.5 * dt * res.drho[i];
     } else if (has_rho)
-      rho[i] = phys::sph_density_corrector(rho_n[i], pair->drho[i], rho[i], dt);
-    if (has_rho) rho[i] = phys::sph_density_floor(rho[i], pair->density_floor(t));
-    if (pair->is_boundary(t)) {    // fixed, or moved (rotate, linear, wiggle)
+      rho[i] = phys::sph_density_corrector(rho_n[i], res.drho[i], rho[i], dt);
+    if (has_rho) rho[i] = phys::sph_density_floor(rho[i], props[t].rho_floor);
+    if (props[t].role == phys::ROLE_BOUNDARY) {    // fixed, or moved (rotate, linear, wiggle)
       if (amask[i] & movebit) phys::prescribed_motion(motion, tnow - move_t0, x0[i], x[i], v[i]);
       continue;
     }
     if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()
     const double minv = 1.0 / (rmass ? rmass[i] : mass[t]);
-    const double eps = pair->is_fluid(t) ? epsilon_xsph : 0.0;
+    const double eps = props[t].role == phys::ROLE_FLUID ? epsilon_xsph : 0.0;
     for (int d = 0; d < 3; d++) {
-      if (PHASE == 0) phys::sph_predict(x[i][d], v[i][d], f[i][d] * minv, pair->xsph[i][d], eps, dt);
-      else phys::sph_correct(x[i][d], v[i][d], v_n[i][d], f[i][d] * minv, pair->xsph[i][d], eps, dt);
+      if (PHASE == 0) phys::sph_predict(x[i][d], v[i][d], f[i][d] * minv, res.xsph[i][d], eps, dt);
+      else phys::sph_correct(x[i][d], v[i][d], v_n[i][d], f[i][d] * minv, res.xsph[i][d], eps, dt);
     }
   }
 }
@@ -418,7 +419,7 @@ void FixSPHLSMIntegrate::sub_save()
   const int *type = atom->type, *amask = atom->mask;
   sublist.clear();
   for (int i = 0; i < nlocal; i++)
-    if (phys::lsm_substepped(amask[i], groupbit, solidbit, pair->is_boundary(type[i]))) sublist.push_back(i);
+    if (phys::lsm_substepped(amask[i], groupbit, solidbit, fluid->is_boundary(type[i]))) sublist.push_back(i);
   zero_lattice_forces();
 }
 
@@ -497,21 +498,22 @@ void FixSPHLSMIntegrate::compute_dt()
 
 void FixSPHLSMIntegrate::compute_dt_fluid(double &dt_force, double &dt_acoustic)
 {
-  pair->sync_arrays_host();
+  const FluidModel::Results res = fluid->host_results();
+  const FluidTypeProps *props = fluid->type_table();
   double **f = atom->f;
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
   const int *type = atom->type;
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
-  const double h = pair->smoothing_length();
+  const double h = fluid->smoothing_length();
   dt_force = dt_acoustic = BIG;
   for (int i = 0; i < nlocal; i++) {
-    if (!(amask[i] & groupbit) || !pair->is_fluid(type[i])) continue;
+    if (!(amask[i] & groupbit) || props[type[i]].role != phys::ROLE_FLUID) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double acc = sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / m;
     dt_force = MIN(dt_force, phys::sph_dt_force(h, acc));
-    dt_acoustic = MIN(dt_acoustic, phys::sph_dt_acoustic(h, pair->soundspeed[i], pair->viscmax[i]));
+    dt_acoustic = MIN(dt_acoustic, phys::sph_dt_acoustic(h, res.soundspeed[i], res.viscmax[i]));
   }
 }
 
@@ -519,10 +521,10 @@ void FixSPHLSMIntegrate::compute_dt_fluid(double &dt_force, double &dt_acoustic)
 
 double FixSPHLSMIntegrate::stable_dt(double dt_force, double dt_acoustic)
 {
-  const double h = pair->smoothing_length();
+  const double h = fluid->smoothing_length();
   dts[DT_FORCE] = dt_force;
   dts[DT_ACOUSTIC] = dt_acoustic;
-  const double nu = pair->kinematic_viscosity();
+  const double nu = fluid->kinematic_viscosity();
   dts[DT_VISCOUS] = nu > 0.0 ? 0.125 * h * h / nu / cfl : BIG;    // C times this is 0.125 h^2/nu
   dts[DT_SOLID] = solid_limit();
 
@@ -579,6 +581,17 @@ void FixSPHLSMIntegrate::set_timestep(double dt)
 void FixSPHLSMIntegrate::reset_dt()
 {
   if (!variable_dt) dt_full = 2.0 * update->dt;
+}
+
+/* ----------------------------------------------------------------------
+   what the pair reads: the XSPH coefficient (it sums XSPH if it is > 0)
+------------------------------------------------------------------------- */
+
+void *FixSPHLSMIntegrate::extract(const char *str, int &dim)
+{
+  dim = 0;
+  if (strcmp(str, FluidModel::XSPH_NAME) == 0) return &epsilon_xsph;
+  return nullptr;
 }
 
 /* ---------------------------------------------------------------------- */

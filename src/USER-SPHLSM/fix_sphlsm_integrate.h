@@ -13,6 +13,7 @@ FixStyle(sphlsm/integrate,FixSPHLSMIntegrate);
 #define LMP_FIX_SPHLSM_INTEGRATE_H
 
 #include "fix.h"
+#include "sphlsm_model.h"
 #include "sphlsm_physics.h"
 
 #include <string>
@@ -31,6 +32,7 @@ class FixSPHLSMIntegrate : public Fix {
   void final_integrate() override;
   void end_of_step() override;
   double compute_scalar() override;
+  void *extract(const char *, int &) override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
@@ -49,7 +51,7 @@ class FixSPHLSMIntegrate : public Fix {
   double dts[NDT];           // last time-step criteria
   std::string id_state;      // fix property/atom with rho^n, v^n and the solid's predictor displacement
   int irho, irho_n, iv_n, idx;
-  class PairSPHLSMFluid *pair;
+  SPHLSM_NS::FluidModel *fluid;    // pair_style sphlsm/fluid, read only
   int subcycle;              // 1: the solid takes elastic sub-steps within the fluid step
   int solidbit;              // atoms of the sphlsm/solid fixes' groups
   int nsub;                  // sub-steps per symplectic step

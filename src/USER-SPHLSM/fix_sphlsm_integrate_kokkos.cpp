@@ -14,7 +14,6 @@
 #include "atom_masks.h"
 #include "error.h"
 #include "force.h"
-#include "pair_sphlsm_fluid_kokkos.h"
 
 #include "sphlsm_physics.h"
 
@@ -28,7 +27,7 @@ static constexpr uint64_t WRITTEN = X_MASK | V_MASK | DVECTOR_MASK | DARRAY_MASK
 
 template <class DeviceType>
 FixSPHLSMIntegrateKokkos<DeviceType>::FixSPHLSMIntegrateKokkos(LAMMPS *lmp, int narg, char **arg) :
-    FixSPHLSMIntegrate(lmp, narg, arg), kpair(nullptr)
+    FixSPHLSMIntegrate(lmp, narg, arg), kfluid(nullptr)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -43,8 +42,8 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::init()
 {
   atomKK->sync(Host, TYPE_MASK | MASK_MASK);    // the motion group's check reads them
   FixSPHLSMIntegrate::init();
-  kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
-  if (!kpair)
+  kfluid = dynamic_cast<FluidModelKokkos<DeviceType> *>(fluid);
+  if (!kfluid)
     error->all(FLERR, "Fix sphlsm/integrate/kk requires pair_style sphlsm/fluid/kk (run with -sf kk, or use the plain fix)");
 }
 
@@ -80,9 +79,10 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   const phys::Motion<double> mot = motion;
   const double tmot = now() - move_t0;
   const int rbit = movebit;
-  auto drho = kpair->d_drho;
-  auto xsph = kpair->d_xsph;
-  auto props = kpair->d_props;
+  const FluidResultsKokkos<DeviceType> res = kfluid->device_results();
+  auto drho = res.drho;
+  auto xsph = res.xsph;
+  auto props = res.props;
   const int ir = irho, irn = irho_n, rmass_flag = atom->rmass_flag, bit = groupbit;
   const int subbit = subcycle ? solidbit : 0;
   const double dt = dt_full, eps_xsph = epsilon_xsph;
@@ -160,7 +160,7 @@ template <class DeviceType> void FixSPHLSMIntegrateKokkos<DeviceType>::sub_save(
   // atoms do not migrate within a fluid step: the sub-steps loop over this list only
   auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  auto props = kpair->d_props;
+  auto props = kfluid->device_results().props;
   auto list = d_sublist;
   const int bit = groupbit, sbit = solidbit;
   int n = 0;
@@ -287,11 +287,12 @@ void FixSPHLSMIntegrateKokkos<DeviceType>::compute_dt_fluid(double &dt_force, do
   auto mask = atomKK->k_mask.view<DeviceType>();
   auto rmass = atomKK->k_rmass.view<DeviceType>();
   auto mass = atomKK->k_mass.view<DeviceType>();
-  auto cs = kpair->d_soundspeed;
-  auto vmax = kpair->d_viscmax;
-  auto props = kpair->d_props;
+  const FluidResultsKokkos<DeviceType> res = kfluid->device_results();
+  auto cs = res.soundspeed;
+  auto vmax = res.viscmax;
+  auto props = res.props;
   const int rmass_flag = atom->rmass_flag, bit = groupbit;
-  const double h = pair->smoothing_length();
+  const double h = fluid->smoothing_length();
   dt_force = dt_acoustic = BIG;
   Kokkos::parallel_reduce(
       Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),

@@ -16,14 +16,13 @@ FixStyle(sphlsm/integrate/kk/host,FixSPHLSMIntegrateKokkos<LMPHostType>);
 
 #include "fix_sphlsm_integrate.h"
 #include "kokkos_type.h"
+#include "sphlsm_model_kokkos.h"
 
 namespace LAMMPS_NS {
 
-template <class DeviceType> class PairSPHLSMFluidKokkos;
-
 /* ----------------------------------------------------------------------
    The predictor, the corrector and the time-step reduction run on the
-   device, on the Kokkos pair's per-atom views; the step logic (phases,
+   device, on the Kokkos pair's results (FluidModelKokkos); the step logic (phases,
    criteria, MPI reduction) is the plain fix's.
 ------------------------------------------------------------------------- */
 
@@ -43,7 +42,7 @@ template <class DeviceType> class FixSPHLSMIntegrateKokkos : public FixSPHLSMInt
   void sub_restore() override;
 
  protected:
-  PairSPHLSMFluidKokkos<DeviceType> *kpair;
+  SPHLSM_NS::FluidModelKokkos<DeviceType> *kfluid;    // the pair on this fix's execution space
   void predictor() override;
   void corrector() override;
   Kokkos::View<double *[3], DeviceType> d_fsave, d_fslow;

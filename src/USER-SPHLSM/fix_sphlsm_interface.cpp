@@ -15,16 +15,15 @@
 #include "fix_sphlsm_interface.h"
 
 #include "atom.h"
-#include "bond_sphlsm_spring.h"
 #include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "pair_sphlsm_fluid.h"
 
 #include "sphlsm_physics.h"
+#include "sphlsm_util.h"
 
 #include <cstring>
 
@@ -37,7 +36,7 @@ using namespace SPHLSM_NS;
 ------------------------------------------------------------------------- */
 
 FixSPHLSMInterface::FixSPHLSMInterface(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), trigger_boundary(1), cutsq(0.0), pair(nullptr), list(nullptr)
+    Fix(lmp, narg, arg), trigger_boundary(1), cutsq(0.0), fluid(nullptr), list(nullptr)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix sphlsm/interface", error);
   to_sphlsm.assign(atom->ntypes + 1, 0);
@@ -83,21 +82,21 @@ int FixSPHLSMInterface::setmask()
 
 void FixSPHLSMInterface::init()
 {
-  pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
-  if (!pair) error->all(FLERR, "Fix sphlsm/interface requires pair_style sphlsm/fluid");
+  fluid = find_fluid_model(lmp);
+  if (!fluid) error->all(FLERR, "Fix sphlsm/interface requires pair_style sphlsm/fluid");
   if (!atom->rmass_flag)
     error->all(FLERR, "Fix sphlsm/interface requires per-atom masses (fix property/atom rmass, or an atom style "
                       "with rmass): per-type masses would change with the identity");
-  auto *spring = dynamic_cast<BondSPHLSMSpring *>(force->bond);
+  const LatticeModel *spring = find_lattice_model(lmp);
   for (int t = 1; t <= atom->ntypes; t++) {
-    if (to_sphlsm[t] && pair->role(t) != phys::ROLE_NONE)
+    if (to_sphlsm[t] && fluid->role(t) != phys::ROLE_NONE)
       error->all(FLERR, "Fix sphlsm/interface: LSM type {} must have no SPH properties in pair_coeff", t);
-    if (to_lsm[t] && pair->role(t) != phys::ROLE_SOLID)
+    if (to_lsm[t] && fluid->role(t) != phys::ROLE_SOLID)
       error->all(FLERR, "Fix sphlsm/interface: SPH-LSM type {} needs 'pair_coeff {} {} rho0 c0 solid rho_s'", t, t, t);
     if (to_sphlsm[t] && spring && !spring->same_material(t, to_sphlsm[t]))
       error->all(FLERR, "Fix sphlsm/interface: LSM type {} and SPH-LSM type {} must share one material in fix sphlsm/solid", t, to_sphlsm[t]);
   }
-  const double h = pair->smoothing_length();
+  const double h = fluid->smoothing_length();
   cutsq = 4.0 * h * h;
   // a full list of its own (a copy of the pair's when that is full): the pair's may be half
   if (!kokkosable) neighbor->add_request(this, NeighConst::REQ_FULL);
@@ -125,7 +124,7 @@ void FixSPHLSMInterface::setup_pre_force(int vflag)
 void FixSPHLSMInterface::check_density()
 {
   sync_host_for_check();
-  const double *rho = atom->dvector[pair->rho_index()];
+  const double *rho = atom->dvector[fluid->density_index()];
   const int *type = atom->type;
   const int *amask = atom->mask;
   int bad = 0, badtype = 0;
@@ -143,7 +142,7 @@ void FixSPHLSMInterface::check_density()
     MPI_Allreduce(&badtype, &t, 1, MPI_INT, MPI_MAX, world);
     const int ts = to_sphlsm[t] ? to_sphlsm[t] : t;
     error->all(FLERR, "Fix sphlsm/interface: solid atoms of type {} have d_rho <= 0; give them the rest density of "
-                      "their SPH-LSM type {} (e.g. 'set type {} d_rho {}')", t, ts, t, pair->rest_density(ts));
+                      "their SPH-LSM type {} (e.g. 'set type {} d_rho {}')", t, ts, t, fluid->rest_density(ts));
   }
 }
 
@@ -174,6 +173,7 @@ void FixSPHLSMInterface::reassign()
   int *type = atom->type;
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
+  const FluidTypeProps *props = fluid->type_table();
   near.assign(nlocal, 0);
 
   for (int ii = 0; ii < list->inum; ii++) {
@@ -183,7 +183,7 @@ void FixSPHLSMInterface::reassign()
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (!triggers(pair->role(type[j]))) continue;
+      if (!triggers(props[type[j]].role)) continue;
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       if (dx * dx + dy * dy + dz * dz < cutsq) {
         near[i] = 1;
@@ -215,8 +215,8 @@ void FixSPHLSMInterface::count()
     const int t = type[i];
     if (to_sphlsm[t]) mine[NLSM] += 1.0;
     else if (to_lsm[t]) mine[NSPHLSM] += 1.0;
-    else if (pair->role(t) == phys::ROLE_FLUID) mine[NFLUID] += 1.0;
-    else if (pair->role(t) == phys::ROLE_BOUNDARY) mine[NBOUNDARY] += 1.0;
+    else if (fluid->role(t) == phys::ROLE_FLUID) mine[NFLUID] += 1.0;
+    else if (fluid->role(t) == phys::ROLE_BOUNDARY) mine[NBOUNDARY] += 1.0;
   }
   MPI_Allreduce(mine, counts, NCOUNT, MPI_DOUBLE, MPI_SUM, world);
 }

@@ -13,6 +13,7 @@ FixStyle(sphlsm/interface,FixSPHLSMInterface);
 #define LMP_FIX_SPHLSM_INTERFACE_H
 
 #include "fix.h"
+#include "sphlsm_model.h"
 
 #include <vector>
 
@@ -39,7 +40,7 @@ class FixSPHLSMInterface : public Fix {
   double cutsq;                  // (2h)^2
   double counts[NCOUNT];
   std::vector<int> near;         // per atom: an SPH particle is in reach
-  class PairSPHLSMFluid *pair;
+  SPHLSM_NS::FluidModel *fluid;    // pair_style sphlsm/fluid, read only
   class NeighList *list;         // its own full list (both forms: the pair's may be half)
 
   virtual void reassign();

@@ -13,7 +13,6 @@
 #include "neigh_list_kokkos.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "pair_sphlsm_fluid_kokkos.h"
 
 #include "sphlsm_physics.h"
 
@@ -22,7 +21,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 FixSPHLSMInterfaceKokkos<DeviceType>::FixSPHLSMInterfaceKokkos(LAMMPS *lmp, int narg, char **arg) :
-    FixSPHLSMInterface(lmp, narg, arg), kpair(nullptr)
+    FixSPHLSMInterface(lmp, narg, arg), kfluid(nullptr)
 {
   kokkosable = 1;
   forward_comm_device = 1;
@@ -37,8 +36,8 @@ FixSPHLSMInterfaceKokkos<DeviceType>::FixSPHLSMInterfaceKokkos(LAMMPS *lmp, int 
 template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::init()
 {
   FixSPHLSMInterface::init();
-  kpair = dynamic_cast<PairSPHLSMFluidKokkos<DeviceType> *>(force->pair);
-  if (!kpair)
+  kfluid = dynamic_cast<SPHLSM_NS::FluidModelKokkos<DeviceType> *>(fluid);
+  if (!kfluid)
     error->all(FLERR, "Fix {} needs pair_style sphlsm/fluid/kk on the same device (use -sf kk for both)", style);
   // a full list of its own, as the plain form (the pair's may be half)
   auto request = neighbor->add_request(this, NeighConst::REQ_FULL);
@@ -71,7 +70,7 @@ template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::reassign(
   auto d_neighbors = k_list->d_neighbors;
   auto d_ilist = k_list->d_ilist;
   auto d_numneigh = k_list->d_numneigh;
-  auto props = kpair->d_props;
+  auto props = kfluid->device_results().props;
   auto tos = d_to_sphlsm;
   auto tol = d_to_lsm;
   const int bit = groupbit;
@@ -115,7 +114,7 @@ template <class DeviceType> void FixSPHLSMInterfaceKokkos<DeviceType>::count()
   atomKK->sync(execution_space, TYPE_MASK | MASK_MASK);
   auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  auto props = kpair->d_props;
+  auto props = kfluid->device_results().props;
   auto tos = d_to_sphlsm;
   auto tol = d_to_lsm;
   const int bit = groupbit;

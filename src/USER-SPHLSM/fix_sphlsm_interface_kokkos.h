@@ -17,10 +17,9 @@ FixStyle(sphlsm/interface/kk/host,FixSPHLSMInterfaceKokkos<LMPHostType>);
 #include "fix_sphlsm_interface.h"
 #include "kokkos_base.h"
 #include "kokkos_type.h"
+#include "sphlsm_model_kokkos.h"
 
 namespace LAMMPS_NS {
-
-template <class DeviceType> class PairSPHLSMFluidKokkos;
 
 /* ----------------------------------------------------------------------
    The reassignment on the device, from a full Kokkos neighbour list of
@@ -42,7 +41,7 @@ template <class DeviceType> class FixSPHLSMInterfaceKokkos : public FixSPHLSMInt
   void count() override;
 
  protected:
-  PairSPHLSMFluidKokkos<DeviceType> *kpair;
+  SPHLSM_NS::FluidModelKokkos<DeviceType> *kfluid;    // the pair on this fix's execution space
   Kokkos::View<int *, DeviceType> d_to_sphlsm, d_to_lsm, d_near;
   void sync_host_for_check() override;
 };

@@ -18,10 +18,10 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
-#include "pair_sphlsm_fluid.h"
 #include "update.h"
 
 #include "sphlsm_physics.h"
+#include "sphlsm_util.h"
 
 #include <cmath>
 #include <cstring>
@@ -36,7 +36,7 @@ using namespace SPHLSM_NS;
 ------------------------------------------------------------------------- */
 
 FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), zmin(0.0), zmax(1.0), threshold(0.5), fp(nullptr), pair(nullptr)
+    Fix(lmp, narg, arg), zmin(0.0), zmax(1.0), threshold(0.5), fp(nullptr), fluid(nullptr)
 {
   if (narg < 6) utils::missing_cmd_args(FLERR, "fix sphlsm/probe", error);
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -118,8 +118,8 @@ int FixSPHLSMProbe::setmask()
 
 void FixSPHLSMProbe::init()
 {
-  pair = dynamic_cast<PairSPHLSMFluid *>(force->pair);
-  if (!pair) error->all(FLERR, "Fix sphlsm/probe requires pair_style sphlsm/fluid");
+  fluid = find_fluid_model(lmp);
+  if (!fluid) error->all(FLERR, "Fix sphlsm/probe requires pair_style sphlsm/fluid");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -150,18 +150,16 @@ void FixSPHLSMProbe::sample()
 {
   sync_host();
   double **x = atom->x;
-  const double *rho = atom->dvector[pair->rho_index()];
+  const double *rho = atom->dvector[fluid->density_index()];
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
   const int *type = atom->type;
   const int *amask = atom->mask;
   const int nlocal = atom->nlocal;
   const int dim = domain->dimension, up = dim - 1;
-  const double h = pair->smoothing_length(), support = 2.0 * h;
-  const int kernel = pair->kernel_type();
-  const double *rho0 = pair->rest_densities();
-  const double *c0 = pair->sound_speeds();
-  const double *gam = pair->tait_exponents();
+  const double h = fluid->smoothing_length(), support = 2.0 * h;
+  const int kernel = fluid->kernel_type();
+  const FluidTypeProps *props = fluid->type_table();
 
   // pressure probes: sum_b V_b p_b W / sum_b V_b W
   const int np = points.size(), nl = lines.size();
@@ -169,7 +167,7 @@ void FixSPHLSMProbe::sample()
   const int nz = static_cast<int>((zmax - zmin) / dz) + 1;
   std::vector<double> sums(2 * np + nl * nz, 0.0), all(sums.size());
   for (int i = 0; i < nlocal; i++) {
-    if (!(amask[i] & groupbit) || !pair->is_fluid(type[i])) continue;
+    if (!(amask[i] & groupbit) || props[type[i]].role != phys::ROLE_FLUID) continue;
     const double vol = (rmass ? rmass[i] : mass[type[i]]) / rho[i];
     const int t = type[i];
     for (int n = 0; n < np; n++) {
@@ -178,7 +176,7 @@ void FixSPHLSMProbe::sample()
       const double r = sqrt(dx * dx + dy * dy + dzp * dzp);
       if (r >= support) continue;
       const double w = vol * phys::sph_kernel(kernel, dim, r, h).w;
-      sums[2 * n] += w * phys::tait_pressure(rho[i], rho0[t], c0[t], gam[t]);
+      sums[2 * n] += w * phys::tait_pressure(rho[i], props[t].rho0, props[t].c0, props[t].gamma);
       sums[2 * n + 1] += w;
     }
     for (int n = 0; n < nl; n++) {

@@ -13,6 +13,7 @@ FixStyle(sphlsm/probe,FixSPHLSMProbe);
 #define LMP_FIX_SPHLSM_PROBE_H
 
 #include "fix.h"
+#include "sphlsm_model.h"
 
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ class FixSPHLSMProbe : public Fix {
   double zmin, zmax, threshold;    // free-surface search range and kernel-sum threshold
   std::string filename;
   FILE *fp;
-  class PairSPHLSMFluid *pair;
+  SPHLSM_NS::FluidModel *fluid;    // pair_style sphlsm/fluid, read only
 
   void sample();
   virtual void sync_host() {}

@@ -12,7 +12,6 @@
 #include "fix_sphlsm_solid.h"
 
 #include "atom.h"
-#include "bond_sphlsm_spring.h"
 #include "citeme.h"
 #include "comm.h"
 #include "domain.h"
@@ -176,15 +175,15 @@ void FixSPHLSMSolid::post_constructor()
   if (model != LSM_CELL) return;
   int flag, cols;
   const int ncols = (1 << domain->dimension) - 1;
-  if (atom->find_custom(BondSPHLSMSpring::CELL_PROPERTY, flag, cols) >= 0) {
+  if (atom->find_custom(LatticeModel::CELL_PROPERTY, flag, cols) >= 0) {
     if (flag != 0 || cols != ncols)
-      error->all(FLERR, "Fix sphlsm/solid: i2_{} must be an integer array with {} columns", BondSPHLSMSpring::CELL_PROPERTY, ncols);
+      error->all(FLERR, "Fix sphlsm/solid: i2_{} must be an integer array with {} columns", LatticeModel::CELL_PROPERTY, ncols);
     return;
   }
   id_cellfix = std::string("SPHLSM_CELL_") + id;
   // the Kokkos form of property/atom whenever Kokkos is on: the plain one cannot grow Kokkos' per-atom arrays
   modify->add_fix(fmt::format("{} all {} i2_{} {} ghost no", id_cellfix, lmp->kokkos ? "property/atom/kk" : "property/atom",
-                              BondSPHLSMSpring::CELL_PROPERTY, ncols));
+                              LatticeModel::CELL_PROPERTY, ncols));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -200,8 +199,14 @@ int FixSPHLSMSolid::setmask()
 
 void FixSPHLSMSolid::init()
 {
-  spring = dynamic_cast<BondSPHLSMSpring *>(force->bond);
+  spring = find_lattice_model(lmp);
   if (!spring) error->all(FLERR, "Fix sphlsm/solid requires bond_style sphlsm/spring");
+  // one owner of LAMMPS' time step: fix sphlsm/integrate takes this fix's limit itself
+  if (timestep_flag && !modify->get_fix_by_style("^sphlsm/integrate").empty())
+    error->all(FLERR, "Fix {} timestep yes: fix sphlsm/integrate sets the time step (it takes the solid's elastic "
+               "limit): drop 'timestep yes'", style);
+  if (timestep_flag && !modify->get_fix_by_style("^dt/reset").empty())
+    error->all(FLERR, "Fix {} timestep yes and fix dt/reset both set the time step: use one of them", style);
   if (lumped_mass && !atom->rmass_flag)
     error->all(FLERR, "Fix sphlsm/solid mass lumped requires per-atom masses: add 'fix ID all property/atom rmass'");
   for (int t = 1; t <= atom->ntypes; t++)
@@ -310,8 +315,8 @@ void FixSPHLSMSolid::lattice_setup()
   int **cells = nullptr;
   if (model == LSM_CELL) {
     int flag, cols;
-    const int icol = atom->find_custom(BondSPHLSMSpring::CELL_PROPERTY, flag, cols);
-    if (icol < 0) error->all(FLERR, "Fix sphlsm/solid model cell: per-atom array i2_{} missing", BondSPHLSMSpring::CELL_PROPERTY);
+    const int icol = atom->find_custom(LatticeModel::CELL_PROPERTY, flag, cols);
+    if (icol < 0) error->all(FLERR, "Fix sphlsm/solid model cell: per-atom array i2_{} missing", LatticeModel::CELL_PROPERTY);
     cells = atom->iarray[icol];
   }
   double nstored = 0.0;

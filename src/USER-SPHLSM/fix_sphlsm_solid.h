@@ -13,6 +13,7 @@ FixStyle(sphlsm/solid,FixSPHLSMSolid);
 #define LMP_FIX_SPHLSM_SOLID_H
 
 #include "fix.h"
+#include "sphlsm_model.h"
 
 #include <string>
 #include <vector>
@@ -53,7 +54,7 @@ class FixSPHLSMSolid : public Fix {
   int computed;                      // 1 once the constants exist (first run or restart)
   double stats[NSTATS];
   std::vector<double> constants;     // per type, NCONST columns (see compute_array)
-  class BondSPHLSMSpring *spring;
+  SPHLSM_NS::LatticeModel *spring;    // bond_style sphlsm/spring
   std::string id_cellfix;            // fix property/atom holding the cells, if we made it
 
   void lattice_setup();

@@ -22,8 +22,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
@@ -40,7 +42,7 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr), near(nullptr),
+    props(nullptr),     irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr), near(nullptr),
     nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
@@ -72,6 +74,7 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(ambient);
     memory->destroy(rho_floor);
     memory->destroy(roles);
+    memory->destroy(props);
   }
   memory->destroy(drho);
   memory->destroy(xsph);
@@ -403,6 +406,7 @@ void PairSPHLSMFluid::allocate()
   memory->create(ambient, n, "pair:ambient");
   memory->create(rho_floor, n, "pair:rho_floor");
   memory->create(roles, n, "pair:roles");
+  memory->create(props, n, "pair:props");
   for (int i = 0; i < n; i++) {
     roles[i] = phys::ROLE_NONE;
     mass_scale[i] = 1.0;
@@ -548,6 +552,16 @@ void PairSPHLSMFluid::init_checks()
     rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
                    : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
                                                   : 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    props[i] = {rho0[i], c0[i], gamma[i], mass_scale[i], fixed_mass[i], rho_floor[i], roles[i]};
+  props[0] = {};
+  // the XSPH sum only if a fix uses it (fix sphlsm/integrate xsph epsilon > 0)
+  params.xsph = 0;
+  for (const auto &ifix : modify->get_fix_list()) {
+    int dim = 0;
+    const auto *eps = static_cast<const double *>(ifix->extract(FluidModel::XSPH_NAME, dim));
+    if (eps && *eps > 0.0) params.xsph = 1;
+  }
   if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: {}\n", settings_line());
 }
 
@@ -740,12 +754,22 @@ void PairSPHLSMFluid::unpack_reverse_comm(int n, int *list, double *buf)
 
 void *PairSPHLSMFluid::extract(const char *str, int &dim)
 {
+  dim = -1;    // not a coefficient: pair hybrid hands it on as it is
+  if (strcmp(str, FluidModel::NAME) == 0) return static_cast<void *>(static_cast<FluidModel *>(this));
   dim = 1;
   if (strcmp(str, "rho0") == 0) return (void *) rho0;
   if (strcmp(str, "c0") == 0) return (void *) c0;
   dim = 0;
   if (strcmp(str, "h") == 0) return (void *) &params.h;
   return nullptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FluidModel::Results PairSPHLSMFluid::host_results()
+{
+  sync_results_host();
+  return {drho, xsph, viscmax, soundspeed};
 }
 
 /* ---------------------------------------------------------------------- */

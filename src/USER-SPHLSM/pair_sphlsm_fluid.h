@@ -13,6 +13,7 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 #define LMP_PAIR_SPHLSM_FLUID_H
 
 #include "pair.h"
+#include "sphlsm_model.h"
 #include "sphlsm_physics.h"
 
 #include <string>
@@ -20,7 +21,7 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 
 namespace LAMMPS_NS {
 
-class PairSPHLSMFluid : public Pair {
+class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
  public:
   PairSPHLSMFluid(class LAMMPS *);
   ~PairSPHLSMFluid() override;
@@ -43,27 +44,25 @@ class PairSPHLSMFluid : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // what fix sphlsm/integrate reads after each force computation
-  double *drho;          // density rate per atom (continuity + diffusion)
-  double **xsph;         // XSPH velocity correction per atom, without epsilon
-  double *viscmax;       // max over neighbours of |h v.r/(r^2 + eta^2)|, Eq. 24
-  double *soundspeed;    // per atom, at the current density
-  int role(int itype) const { return roles[itype]; }
-  int is_boundary(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_BOUNDARY; }
-  int is_fluid(int itype) const { return roles[itype] == SPHLSM_NS::phys::ROLE_FLUID; }
-  double rest_density(int itype) const { return rho0[itype]; }
-  double density_floor(int itype) const { return rho_floor[itype]; }
-  double smoothing_length() const { return params.h; }
-  void set_xsph(int flag) { params.xsph = flag; }
-  double kinematic_viscosity() const { return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0; }
-  int rho_index() const { return irho; }
-  int kernel_type() const { return params.kernel; }
-  const double *rest_densities() const { return rho0; }
-  const double *sound_speeds() const { return c0; }
-  const double *tait_exponents() const { return gamma; }
-  virtual void sync_arrays_host() {}    // Kokkos form: make the arrays above current on the host
+  // SPHLSM_NS::FluidModel: what the fixes read (found by name through extract)
+  const SPHLSM_NS::FluidTypeProps *type_table() const override { return props; }
+  double smoothing_length() const override { return params.h; }
+  int kernel_type() const override { return params.kernel; }
+  double kinematic_viscosity() const override
+  {
+    return params.viscosity == SPHLSM_NS::phys::VISC_LAMINAR ? params.nu0 : 0.0;
+  }
+  int density_index() const override { return irho; }
+  Results host_results() override;
 
  protected:
+  // per atom, the results of the last compute() (host_results())
+  double *drho;          // density rate (continuity + diffusion)
+  double **xsph;         // XSPH velocity correction, without epsilon
+  double *viscmax;       // max over neighbours of |h v.r/(r^2 + eta^2)|, Eq. 24
+  double *soundspeed;    // at the current density
+  virtual void sync_results_host() {}    // the Kokkos form: the results made current on the host
+
   static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: the raw parameter struct
   SPHLSM_NS::phys::FluidParams<double> params;
   double *rho0, *c0, *gamma;     // per type
@@ -72,6 +71,7 @@ class PairSPHLSMFluid : public Pair {
   double *ambient;               // per type: ambient pressure (pair_coeff ... ambient Pa), 0: none
   double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
+  SPHLSM_NS::FluidTypeProps *props;    // per type: the above resolved for the fixes (init_style)
   int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
   int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form: half on a host space only
   // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)

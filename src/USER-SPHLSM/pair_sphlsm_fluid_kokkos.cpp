@@ -138,7 +138,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::init_one(i
     const int n = atom->ntypes + 1;
     d_props = Kokkos::View<TypeProps *, DeviceType>("sphlsm/fluid:props", n);
     auto h_props = Kokkos::create_mirror_view(d_props);
-    for (int t = 0; t < n; t++) h_props(t) = {rho0[t], c0[t], gamma[t], mass_scale[t], fixed_mass[t], rho_floor[t], roles[t]};
+    for (int t = 0; t < n; t++) h_props(t) = props[t];
     Kokkos::deep_copy(d_props, h_props);
   }
   return cut;
@@ -275,7 +275,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
 
 /* ---------------------------------------------------------------------- */
 
-template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_arrays_host()
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::sync_results_host()
 {
   for (auto *dv : {&k_drho, &k_viscmax, &k_soundspeed}) dv->sync_host();
   k_xsph.sync_host();

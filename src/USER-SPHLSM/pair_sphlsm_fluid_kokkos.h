@@ -17,6 +17,7 @@ PairStyle(sphlsm/fluid/kk/host,PairSPHLSMFluidKokkos<LMPHostType>);
 #include "kokkos_base.h"
 #include "kokkos_type.h"
 #include "pair_sphlsm_fluid.h"
+#include "sphlsm_model_kokkos.h"
 
 namespace LAMMPS_NS {
 
@@ -43,7 +44,8 @@ struct TagSPHLSMFluidUnpackForward {};
    of ghosts is exchanged on the device before the pass.
 ------------------------------------------------------------------------- */
 
-template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public KokkosBase {
+template <class DeviceType>
+class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidModelKokkos<DeviceType>, public KokkosBase {
  public:
   typedef DeviceType device_type;
   typedef ArrayTypes<DeviceType> AT;
@@ -51,17 +53,17 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   // the half-list form and the CPU variants of the pair loop: host execution spaces only
   static constexpr bool HOST_KERNELS = ExecutionSpaceFromDevice<DeviceType>::space != Device;
 
-  struct TypeProps {
-    double rho0, c0, gamma, mass_scale, fixed_mass, rho_floor;
-    int role;    // SPHLSM_NS::phys::SPHRole
-  };
+  typedef SPHLSM_NS::FluidTypeProps TypeProps;
 
   PairSPHLSMFluidKokkos(class LAMMPS *);
   ~PairSPHLSMFluidKokkos() override;
   void compute(int, int) override;
   void init_style() override;
   double init_one(int, int) override;
-  void sync_arrays_host() override;
+  SPHLSM_NS::FluidResultsKokkos<DeviceType> device_results() const override
+  {
+    return {d_drho, d_viscmax, d_soundspeed, d_xsph, d_props};
+  }
   int pack_forward_comm_kokkos(int, DAT::tdual_int_1d, DAT::tdual_double_1d &, int, int *) override;
   void unpack_forward_comm_kokkos(int, int, DAT::tdual_double_1d &) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
@@ -82,7 +84,8 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidUnpackForward, const int &) const;
 
-  // device views fix sphlsm/integrate/kk reads
+ protected:
+  // the results on the device (device_results())
   typedef Kokkos::DualView<double *, Kokkos::LayoutRight, DeviceType> tdual_scalar;
   typedef Kokkos::DualView<double *[3], Kokkos::LayoutRight, DeviceType> tdual_vec3;
   tdual_scalar k_drho, k_viscmax, k_soundspeed;
@@ -91,7 +94,7 @@ template <class DeviceType> class PairSPHLSMFluidKokkos : public PairSPHLSMFluid
   typename tdual_vec3::t_dev d_xsph;
   Kokkos::View<TypeProps *, DeviceType> d_props;
 
- protected:
+  void sync_results_host() override;
   typename AT::t_kkfloat_1d_3_lr_randomread x;
   typename AT::t_kkfloat_1d_3_randomread v;
   typename AT::t_kkacc_1d_3 f;

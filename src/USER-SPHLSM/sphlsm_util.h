@@ -5,14 +5,15 @@
 
 /* ----------------------------------------------------------------------
    Host-side helpers the styles share: checks of per-atom input that would
-   otherwise turn into NaN a few steps on (a mass or a density of 0), and
-   setting LAMMPS' time step.
+   otherwise turn into NaN a few steps on (a mass or a density of 0),
+   setting LAMMPS' time step, finding the styles' models (sphlsm_model.h).
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SPHLSM_UTIL_H
 #define LMP_SPHLSM_UTIL_H
 
 #include "atom.h"
+#include "bond.h"
 #include "comm.h"
 #include "fix.h"
 #include "force.h"
@@ -21,6 +22,7 @@
 #include "modify.h"
 #include "output.h"
 #include "pair.h"
+#include "sphlsm_model.h"
 #include "sphlsm_params.h"
 #include "update.h"
 #include "utils.h"
@@ -80,6 +82,22 @@ inline void set_lammps_timestep(LAMMPS_NS::LAMMPS *lmp, double dt, const LAMMPS_
   for (const auto &ifix : lmp->modify->get_fix_list())
     if (ifix != skip) ifix->reset_dt();
   lmp->output->reset_dt();
+}
+
+/// The fluid pair style, found by name (pair hybrid passes the request on); nullptr: none.
+inline FluidModel *find_fluid_model(LAMMPS_NS::LAMMPS *lmp)
+{
+  int dim = 0;
+  LAMMPS_NS::Pair *pair = lmp->force->pair;
+  return pair ? static_cast<FluidModel *>(pair->extract(FluidModel::NAME, dim)) : nullptr;
+}
+
+/// The lattice bond style, found by name; nullptr: none.
+inline LatticeModel *find_lattice_model(LAMMPS_NS::LAMMPS *lmp)
+{
+  int dim = 0;
+  LAMMPS_NS::Bond *bond = lmp->force->bond;
+  return bond ? static_cast<LatticeModel *>(bond->extract(LatticeModel::NAME, dim)) : nullptr;
 }
 
 }    // namespace SPHLSM_NS
