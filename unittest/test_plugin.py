@@ -71,7 +71,7 @@ def test_pair_loop_vectorised():
     The float ones once stayed scalar on AVX2 (64-bit offsets: sph_packed_index, the /kk form's neighbour
     stride).  A change that
     stops GCC from vectorising a variant passes every other test and only costs time: a shift of a bit mask
-    once made the delta-SPH and repulsion variants scalar (doc/benchmarks.md)."""
+    once made the delta-SPH and repulsion variants scalar (doc/dev/log.md)."""
     cache = (PLUGIN.parent / "CMakeCache.txt").read_text() if (PLUGIN.parent / "CMakeCache.txt").exists() else ""
     flags = Path("/proc/cpuinfo").read_text() if Path("/proc/cpuinfo").exists() else ""
     avx512 = " avx512f" in flags
