@@ -6,12 +6,12 @@ noisy machine (back to back, the same build's pair time varied by 40 % here).
 
     tools/devenv run -- python3 bench/paired.py DIR_OLD DIR_NEW [--rounds 16]
         [--steps 30] [--n 46] [--kk] [--pair-args "viscosity laminar 1e-6"]
-        [--integ-args "xsph 0.5"] [--out DIR]
+        [--integ-args "xsph 0.5"] [--timer Pair|Loop] [--out DIR]
 
 DIR_OLD and DIR_NEW hold a sphlsmplugin.so each (e.g. a copy of build/plugin
 saved before a change).  Each run is a process of its own on one core
 (plain form on 1 rank, or with --kk the /kk form on 1 OpenMP thread); what is
-compared is the Pair time of the run's log.  Prints new / old for every round
+compared is the Pair time of the run's log (--timer Loop: the whole run's).  Prints new / old for every round
 and their geometric mean with its standard error and the median; with --out
 writes DIR/paired.json.  Needs two cores.
 """
@@ -108,6 +108,8 @@ def main():
     ap.add_argument("--kk", action="store_true")
     ap.add_argument("--pair-args", default="viscosity laminar 1e-6")
     ap.add_argument("--integ-args", default="xsph 0.5")
+    ap.add_argument("--timer", choices=["Pair", "Loop"], default="Pair",
+                    help="the log's time compared: the pair style's (Pair) or the whole run's (Loop)")
     ap.add_argument("--out")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument("--peer", action="store_true", help=argparse.SUPPRESS)
@@ -127,14 +129,15 @@ def main():
 
     try:
         told, tnew = rounds([(a.old, a.pair_args, a.integ_args), (a.new, a.pair_args, a.integ_args)], a.rounds,
-                            a.n, a.steps, a.kk, report=report)
+                            a.n, a.steps, a.kk, timer=a.timer, report=report)
     except TooFewCores as e:
         ap.error(str(e))
     ratios = [b / o for o, b in zip(told, tnew)]
     gm, se, med = summary(ratios)
     result = {"bench": "paired", "machine": common.machine(), "old": str(a.old), "new": str(a.new),
               "form": "kk, 1 thread" if a.kk else "plain, 1 rank", "block": f"{a.n}^3", "steps": a.steps,
-              "pair_args": a.pair_args, "integ_args": a.integ_args, "pair_time_s": {"old": told, "new": tnew},
+              "pair_args": a.pair_args, "integ_args": a.integ_args, "timer": a.timer,
+              "time_s": {"old": told, "new": tnew},
               "new_over_old": ratios, "geometric_mean": gm, "standard_error_of_log": se, "median": med}
     print(f"new / old over {len(ratios)} rounds: geometric mean {gm:.3f} (standard error of the log {se:.3f}), "
           f"median {med:.3f}")

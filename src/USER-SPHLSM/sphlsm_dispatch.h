@@ -31,7 +31,7 @@ namespace phys {
 
   /// The terms a variant may leave to run time (sph_dispatch's RUNTIME, a sum of these): on a CPU every
   /// term is compiled in or out, since there the run-time form of each costs time in the SIMD loop
-  /// (doc/benchmarks.md); a GPU kernel takes them all at run time (SPH_DEVICE_TERMS), one kernel per
+  /// (more than twice the pair time: doc/benchmarks.md); a GPU kernel takes them all at run time (SPH_DEVICE_TERMS), one kernel per
   /// precision and smoothing kernel, since there a branch that every thread takes the same way costs next to
   /// nothing, and each kernel less costs minutes of compile time.
   enum SPHTerms { TERMS_VISC = 1, TERMS_DIFF = 2, TERMS_XSPH = 4, TERMS_REPEL = 8 };

@@ -51,9 +51,8 @@
 #define SPHLSM_ALWAYS_INLINE
 #endif
 /// SPHLSM_FORCEINLINE: a function that a SIMD loop calls, inlined whatever its size, as a lambda with
-/// SPHLSM_ALWAYS_INLINE is (a call in the loop keeps it scalar).  GCC inlines sph_fluid_pair anyway; Clang 19
-/// left it out of line in half rows with the repulsion, and with the cubic kernel and delta-SPH or artificial
-/// viscosity and XSPH (doc/benchmarks.md).
+/// SPHLSM_ALWAYS_INLINE is (a call in the loop keeps it scalar; Clang left sph_fluid_pair out of line in some
+/// half rows: doc/dev/log.md).
 #ifdef LMP_KOKKOS
 #define SPHLSM_FORCEINLINE KOKKOS_FORCEINLINE_FUNCTION
 #else
@@ -640,9 +639,8 @@ namespace phys {
 
   /// Where value k of atom j is in a packed array for n atoms, in the index type I of n.  The pair loops
   /// read floats by int (n at most SPH_NPACK_MAX_ATOMS, checked where the arrays grow) and doubles by long,
-  /// sph_index_t: with 64-bit offsets GCC 14 cannot emulate a float loop's gathers on AVX2 CPUs and leaves
-  /// it scalar (AMD Zen 2, the fluid bench's block: float 6.65 s by long, 3.92 s by int); the double loop is
-  /// faster by long (4.08 s against 4.48 s).
+  /// sph_index_t: with 64-bit offsets GCC cannot emulate a float loop's gathers without AVX-512 and leaves
+  /// it scalar; the double loop is faster by long (doc/dev/log.md).
   constexpr int SPH_NPACK_MAX_ATOMS = 2147483647 / SPH_NPACK;
   template <class T> using sph_index_t = std::conditional_t<std::is_same_v<T, float>, int, long>;
   template <class I> SPHLSM_INLINE I sph_packed_index(I n, int j, int k)

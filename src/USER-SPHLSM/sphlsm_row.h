@@ -65,7 +65,7 @@ namespace phys {
 /// reads the packed array has the int neighbour index, so one vector of ints: 8 doubles (two vectors) or
 /// 8 floats with AVX2.  A half row with AVX reads its neighbours' values from the stage
 /// (sph_stage_load4, load8) and has no int: one vector, 4 doubles or 8 floats with AVX2 (8 doubles
-/// forced by simdlen(8) took 6 % longer, doc/benchmarks.md).  A half list's rows are padded to it.
+/// forced by simdlen(8) are slower, doc/dev/log.md).  A half list's rows are padded to it.
 #define SPHLSM_MIN_SIZE(T) (sizeof(T) < sizeof(int) ? sizeof(T) : sizeof(int))
 #ifdef SPHLSM_AVX_ADD
 #define SPHLSM_LANE_SIZE(T) (sizeof(T) == sizeof(double) ? sizeof(T) : SPHLSM_MIN_SIZE(T))
@@ -104,8 +104,8 @@ namespace phys {
   static_assert(SPH_NROLES == 4, "sph_role_pick picks among four roles");
 
   /// How far a half list's row of jnum neighbours is read: jnum rounded up to the SIMD width, so
-  /// that the SIMD loop has no scalar remainder (measured on AMD Zen 2: the remainder of rows of
-  /// about 46 took 10 % of the row's time).
+  /// that the SIMD loop has no scalar remainder (a scalar remainder of rows of about 46 neighbours is a
+  /// tenth of the row's time).
   template <class T> SPHLSM_INLINE int sph_row_end(int jnum)
   {
     return (jnum + SPHLSM_VLEN(T) - 1) / SPHLSM_VLEN(T) * SPHLSM_VLEN(T);

@@ -144,8 +144,7 @@ namespace phys {
   /// and the padding (jj >= jnum) are staged at x = xfar, beyond the support from the row's particle: the
   /// SIMD loop then takes a pair as in reach when rsq < cut2, with no test of role or padding.  Each
   /// neighbour's line of sums (acc) is prefetched for writing, so that sph_scatter_add4's stores to it, after the
-  /// SIMD loop, find it in the L1 cache (fluid bench block, Zen 2, paired, pair time: double 0.95 of the
-  /// build without, 56 rounds; float 0.96, /kk 1.00: doc/benchmarks.md).  sph_stage_load8 does the same.
+  /// SIMD loop, find it in the L1 cache (measured: doc/dev/log.md).  sph_stage_load8 does the same.
   template <bool CS, class Neigh, class Packed>
   inline void sph_stage_load4(const SPHScatter &sc, int jnum, int jend, const Neigh neigh, const Packed pk,
                               const SPHRoleRow<double> interacts, double xfar)
