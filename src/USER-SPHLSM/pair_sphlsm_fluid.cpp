@@ -42,8 +42,8 @@ using namespace SPHLSM_NS;
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
     gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
-    props(nullptr),     irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr), near(nullptr),
-    nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
+    props(nullptr), irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr),
+    near(nullptr), nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
             0, 0.0, 0.0, PREC_DOUBLE};
