@@ -11,12 +11,12 @@ from sphlsm import fluid
 DP, DEPTH, G = 0.02, 0.3, 9.81
 
 
-def tank(dim, tmp_path):
+def tank(dim, tmp_path, probes=None):
     cmds, info = fluid.tank(0.4, DEPTH, 0.45, DP, dim=dim, g=G, pair_args="delta 0.1", length=8 * DP)
     down = "0 -1 0" if dim == 2 else "0 0 -1"
-    if dim == 3:
+    if probes is None and dim == 3:
         probes = "point 0.2 0.08 0.1 point 0.2 0.08 0.2 height 0.2 0.08 height 0.31 0.05"
-    else:
+    elif probes is None:
         probes = "point 0.2 0.1 point 0.2 0.2 height 0.2 height 0.31"
     cmds += [f"fix gravity water gravity {G} vector {down}", "fix sph all sphlsm/integrate",
              f"fix probe water sphlsm/probe 10 file {tmp_path}/probes.txt {probes} zrange 0 0.45",
@@ -34,8 +34,25 @@ def test_probes_in_water_at_rest(mode, dim, tmp_path):
     assert v["h1"] == pytest.approx(DEPTH, abs=0.5 * DP)
     assert v["h2"] == pytest.approx(DEPTH, abs=0.5 * DP)
     data = np.loadtxt(tmp_path / "probes.txt")    # written by rank 0
-    assert data.shape == (3, 5)    # setup + every 10 of 20 steps: time, 2 pressures, 2 heights
+    assert data.shape == (3, 7)    # setup + every 10 of 20 steps: time, 2 pressures, 2 heights, 2 kernel sums
     assert data[-1, 1] == pytest.approx(v["p1"], rel=1e-9)
+    # inside the water the fluid's kernel sum is 1 to the lattice's quadrature error
+    assert data[:, 5:7] == pytest.approx(1.0, abs=0.03)
+
+
+def test_no_water_is_no_number(tmp_path):
+    """A point the fluid's kernel covers less than the threshold (here one in
+    the air, 2 dp above the surface, and one at the surface) reports no
+    pressure (NaN) and its kernel sum, as DualSPHysics' MeasureTool reads no
+    value there; a point in the water a pressure."""
+    probes = f"point 0.2 0.1 point 0.2 {DEPTH + 2 * DP} point 0.2 {DEPTH + 0.5 * DP} height 0.2"
+    harness.run("plain", tank(2, tmp_path, probes)).check()
+    data = np.loadtxt(tmp_path / "probes.txt")
+    assert data.shape == (3, 8)    # time, 3 pressures, 1 height, 3 kernel sums
+    p_water, p_air, p_edge, k_water, k_air, k_edge = data[-1, [1, 2, 3, 5, 6, 7]]
+    assert np.isfinite(p_water) and k_water == pytest.approx(1.0, abs=0.03)
+    assert np.isnan(p_air) and k_air < 0.5
+    assert np.isnan(p_edge) == (k_edge < 0.5)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -104,16 +104,27 @@ def main(argv=None):
 def report(a, out, natoms, steps, wall, rmin, rmax, info):
     data = np.loadtxt(out / "probes.txt")
     t, p1 = data[:, 0], data[:, 1]
-    rise = t[np.argmax(p1 > 1000.0)] if np.any(p1 > 1000.0) else float("nan")
+    k1 = data[:, 1 + len(PRESSURE) + len(HEIGHTS)]    # P1's kernel sum; p1 is NaN where it is below the threshold
+    wet = np.isfinite(p1)
+    rise = t[np.argmax(wet & (p1 > 1000.0))] if np.any(wet & (p1 > 1000.0)) else None
+    peak = float(np.nanmax(p1)) if np.any(wet) else None
     dev = max(rmax / RHO0 - 1.0, 1.0 - rmin / RHO0)
     metrics = [metric("max_density_deviation", dev, 0.0, dev, 0.05),
-               metric("P1_impact_time_s", float(rise), None, None, None),
-               metric("P1_peak_pressure_Pa", float(p1.max()), None, None, None)]
+               metric("P1_impact_time_s", None if rise is None else float(rise), None, None, None),
+               metric("P1_peak_pressure_Pa", peak, None, None, None),
+               metric("P1_samples_in_water", float(wet.mean()), None, None, None),
+               metric("P1_max_kernel_sum", float(k1.max()), None, None, None)]
+    p1_text = ("P1 reads no water in any sample (its kernel sum reached at most "
+               f"{k1.max():.3g}, below the probe's threshold): no pressure there at this resolution"
+               if peak is None else
+               f"P1 in water in {100 * wet.mean():.0f} % of the samples, above 1 kPa first at t = "
+               f"{'never' if rise is None else f'{rise:.3f} s'}, peak {peak:.0f} Pa")
     write_summary(out, "dambreak3d", [{"particles": natoms, "steps": steps, "wall_s": wall}], metrics,
                   f"dp = {a.dp} m, h = {info['h']:.4g} m, c0 = {info['c0']:.3g} m/s, {info['layers']} boundary "
-                  "layers; probe series in probes.txt; steps are LAMMPS half steps; no experimental data stored")
+                  f"layers; {p1_text}; probe series in probes.txt; steps are LAMMPS half steps; no experimental "
+                  "data stored")
     print(f"dp {a.dp}: {natoms} particles, {steps} steps, {wall:.0f} s; density within [{rmin:.1f}, {rmax:.1f}] "
-          f"({100 * dev:.1f} %); P1 rises above 1 kPa at t = {rise:.3f} s, peak {p1.max():.0f} Pa")
+          f"({100 * dev:.1f} %); {p1_text}")
     if a.plots:
         plot(data, a.dp, out)
 

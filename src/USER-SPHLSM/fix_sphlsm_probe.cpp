@@ -6,9 +6,10 @@
 /* ----------------------------------------------------------------------
    Probes of an SPH fluid, as DualSPHysics' MeasureTool: pressure at points
    (Shepard-normalised kernel interpolation of the fluid particles'
-   pressures) and the height of the free surface along vertical lines (the
-   highest point where the fluid's kernel sum sum_b (m_b/rho_b) W reaches a
-   threshold, 0.5 by default), written to a file every N steps.
+   pressures, with the kernel sum sum_b (m_b/rho_b) W beside it; no water,
+   NaN, where that sum is below the threshold) and the height of the free
+   surface along vertical lines (the highest point where the kernel sum
+   reaches the threshold, 0.5 by default), written to a file every N steps.
 ------------------------------------------------------------------------- */
 
 #include "fix_sphlsm_probe.h"
@@ -83,7 +84,7 @@ FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
     zmin = domain->boxlo[up];
     zmax = domain->boxhi[up];
   }
-  values.assign(points.size() + lines.size(), 0.0);
+  values.assign(2 * points.size() + lines.size(), 0.0);    // pressures, heights, the pressures' kernel sums
   vector_flag = 1;
   size_vector = values.size();
   global_freq = nevery;
@@ -96,7 +97,7 @@ FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
     for (const auto &p : points) fprintf(fp, " (%g %g %g)", p.x[0], p.x[1], p.x[2]);
     fprintf(fp, ", free-surface height at");
     for (const auto &p : lines) fprintf(fp, " (%g %g)", p.x[0], p.x[1]);
-    fprintf(fp, "\n");
+    fprintf(fp, ", kernel sum at each pressure point; pressure nan: kernel sum below %g, no water\n", threshold);
   }
 }
 
@@ -194,7 +195,11 @@ void FixSPHLSMProbe::sample()
     }
   }
   MPI_Allreduce(sums.data(), all.data(), sums.size(), MPI_DOUBLE, MPI_SUM, world);
-  for (int n = 0; n < np; n++) values[n] = all[2 * n + 1] > 0.0 ? all[2 * n] / all[2 * n + 1] : 0.0;
+  // below the threshold the point is not in water: a Shepard sum of one or two edge particles is no pressure
+  for (int n = 0; n < np; n++) {
+    values[n] = all[2 * n + 1] >= threshold ? all[2 * n] / all[2 * n + 1] : std::nan("");
+    values[np + nl + n] = all[2 * n + 1];
+  }
   for (int n = 0; n < nl; n++) {
     double height = zmin;
     for (int k = nz - 1; k >= 0; k--)

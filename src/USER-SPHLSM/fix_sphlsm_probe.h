@@ -36,8 +36,8 @@ class FixSPHLSMProbe : public Fix {
   };
   std::vector<Point> points;       // pressure probes
   std::vector<Point> lines;        // free-surface probes: vertical lines through (x, y) (x in 2-D)
-  std::vector<double> values;      // pressures, then heights
-  double zmin, zmax, threshold;    // free-surface search range and kernel-sum threshold
+  std::vector<double> values;      // pressures, heights, the pressure points' kernel sums
+  double zmin, zmax, threshold;    // free-surface search range; kernel sum of water (heights, pressures)
   std::string filename;
   FILE *fp;
   SPHLSM_NS::FluidModel *fluid;    // pair_style sphlsm/fluid, read only
