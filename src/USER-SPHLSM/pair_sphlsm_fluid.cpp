@@ -41,7 +41,7 @@ using namespace SPHLSM_NS;
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     Pair(lmp), drho(nullptr), xsph(nullptr), viscmax(nullptr), soundspeed(nullptr), rho0(nullptr), c0(nullptr),
-    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), rho_floor(nullptr), roles(nullptr),
+    gamma(nullptr), mass_scale(nullptr), fixed_mass(nullptr), ambient(nullptr), roles(nullptr),
     props(nullptr), irho(-1), full_list(nullptr), vhalf(nullptr), acc(nullptr), stage(nullptr), stage_f(nullptr),
     near(nullptr), nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
@@ -72,7 +72,6 @@ PairSPHLSMFluid::~PairSPHLSMFluid()
     memory->destroy(mass_scale);
     memory->destroy(fixed_mass);
     memory->destroy(ambient);
-    memory->destroy(rho_floor);
     memory->destroy(roles);
     memory->destroy(props);
   }
@@ -404,13 +403,12 @@ void PairSPHLSMFluid::allocate()
   memory->create(mass_scale, n, "pair:mass_scale");
   memory->create(fixed_mass, n, "pair:fixed_mass");
   memory->create(ambient, n, "pair:ambient");
-  memory->create(rho_floor, n, "pair:rho_floor");
   memory->create(roles, n, "pair:roles");
   memory->create(props, n, "pair:props");
   for (int i = 0; i < n; i++) {
     roles[i] = phys::ROLE_NONE;
     mass_scale[i] = 1.0;
-    fixed_mass[i] = ambient[i] = rho_floor[i] = 0.0;
+    fixed_mass[i] = ambient[i] = 0.0;
     rho0[i] = c0[i] = 0.0;
     gamma[i] = 7.0;
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
@@ -548,12 +546,12 @@ void PairSPHLSMFluid::init_checks()
   params.norm = phys::sph_kernel_norm(params.kernel, params.dim, params.h);
   // each type's lowest density, from its coefficients: rho0 for boundary particles, the cavitation density
   // with an ambient pressure, none else
-  for (int i = 1; i <= atom->ntypes; i++)
-    rho_floor[i] = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
-                   : ambient[i] > 0.0             ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
-                                                  : 0.0;
-  for (int i = 1; i <= atom->ntypes; i++)
-    props[i] = {rho0[i], c0[i], gamma[i], mass_scale[i], fixed_mass[i], rho_floor[i], roles[i]};
+  for (int i = 1; i <= atom->ntypes; i++) {
+    const double rho_floor = roles[i] == phys::ROLE_BOUNDARY ? rho0[i]
+                             : ambient[i] > 0.0 ? phys::sph_cavitation_density(rho0[i], c0[i], gamma[i], ambient[i])
+                                                : 0.0;
+    props[i] = {rho0[i], c0[i], gamma[i], mass_scale[i], fixed_mass[i], rho_floor, roles[i]};
+  }
   props[0] = {};
   // the XSPH sum only if a fix uses it (fix sphlsm/integrate xsph epsilon > 0)
   params.xsph = 0;

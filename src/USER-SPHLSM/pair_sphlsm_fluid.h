@@ -69,9 +69,8 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
   double *fixed_mass;            // per type: a fixed SPH mass rho0 V (pair_coeff ... volume V), 0: none
   double *ambient;               // per type: ambient pressure (pair_coeff ... ambient Pa), 0: none
-  double *rho_floor;             // per type: lowest density (rho0 for boundaries, cavitation, 0: none), init_style
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
-  SPHLSM_NS::FluidTypeProps *props;    // per type: the above resolved for the fixes (init_style)
+  SPHLSM_NS::FluidTypeProps *props;    // per type: the above and the density floor, resolved (init_style)
   int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
   int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form: half on a host space only
   // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)
