@@ -23,4 +23,4 @@ def test_hydrostatic_tank(tmp_path, dim, tend):
     m = {x["name"]: x for x in s["metrics"]}
     assert 0.0 < m["pressure_l2_dp0.05"]["value"] < 0.02
     assert abs(m["surface_drift_dp0.05"]["value"]) < 0.5
-    assert all(x["pass"] for x in s["metrics"])
+    assert all(x["pass"] is not False for x in s["metrics"])    # reported metrics: pass None

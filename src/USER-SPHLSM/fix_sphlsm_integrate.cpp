@@ -43,7 +43,7 @@ using namespace SPHLSM_NS;
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
     phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), fluid(nullptr), subcycle(0), solidbit(0), nsub(1), movebit(0),
-    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, move_t0(-1.0), ix0(-1)
+    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, move_t0(-1.0), ix0(-1), inormal(-1), normal_t(0.0)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -166,6 +166,8 @@ void FixSPHLSMIntegrate::init()
   ix0 = atom->find_custom("sphlsm_x0", flag, cols);
   if (irho < 0) error->all(FLERR, "Fix sphlsm/integrate requires the per-atom density d_rho: add 'fix ID all property/atom d_rho'");
   if (irho_n < 0 || iv_n < 0 || idx < 0 || ix0 < 0) error->all(FLERR, "Fix sphlsm/integrate: its state arrays are missing");
+  inormal = atom->find_custom("sphlsm_normal", flag, cols);
+  if (inormal >= 0 && (flag != 1 || cols != 3)) inormal = -1;
   // special_bonds weight 0 takes bonded pairs out of the pair list: a lattice's clamps (boundary particles
   // joined to the body) would lose their SPH interaction with it, and fix sphlsm/interface would not see them
   if (atom->molecular != Atom::ATOMIC && atom->nbonds > 0)
@@ -205,6 +207,7 @@ void FixSPHLSMIntegrate::setup(int /*vflag*/)
 {
   check_atoms();
   if (movebit) setup_motion();
+  normal_t = now();    // the ghost-node vectors as they are now
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
@@ -301,6 +304,9 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
   const double dt = dt_full;
   double **x0 = atom->darray[ix0];
   const double tnow = now();
+  double **normal = inormal >= 0 ? atom->darray[inormal] : nullptr;
+  const double turn = motion.omega * (tnow - normal_t);    // of the ghost-node vectors since they last held
+  normal_t = tnow;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
@@ -314,7 +320,10 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
       rho[i] = phys::sph_density_corrector(rho_n[i], res.drho[i], rho[i], dt);
     if (has_rho) rho[i] = phys::sph_density_floor(rho[i], props[t].rho_floor);
     if (props[t].role == phys::ROLE_BOUNDARY) {    // fixed, or moved (rotate, linear, wiggle)
-      if (amask[i] & movebit) phys::prescribed_motion(motion, tnow - move_t0, x0[i], x[i], v[i]);
+      if (amask[i] & movebit) {
+        phys::prescribed_motion(motion, tnow - move_t0, x0[i], x[i], v[i]);
+        if (normal && turn != 0.0) phys::rotate_vector(motion.a, turn, normal[i]);
+      }
       continue;
     }
     if (subcycle && (amask[i] & solidbit)) continue;    // x, v: subcycle_solid()

@@ -61,6 +61,8 @@ class FixSPHLSMIntegrate : public Fix {
   SPHLSM_NS::phys::Motion<double> motion;
   double move_t0;            // simulation time of its origin (< 0: not yet set)
   int ix0;                   // per-atom positions at the origin
+  int inormal;               // boundary mdbc's ghost-node vectors (d2_sphlsm_normal), turned with a rotation; -1: none
+  double normal_t;           // simulation time at which they hold
   double now() const;        // simulation time at the end of the current LAMMPS step
   void setup_motion();
   void check_atoms();

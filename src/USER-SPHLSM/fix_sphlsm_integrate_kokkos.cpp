@@ -78,6 +78,11 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   auto x0 = atomKK->k_darray.view_host()(ix0).k_view.template view<DeviceType>();
   const phys::Motion<double> mot = motion;
   const double tmot = now() - move_t0;
+  // boundary mdbc's ghost-node vectors turn with a rotation (an empty view: none)
+  decltype(x0) normal;
+  if (inormal >= 0) normal = atomKK->k_darray.view_host()(inormal).k_view.template view<DeviceType>();
+  const double turn = motion.omega * (now() - normal_t);
+  normal_t = now();
   const int rbit = movebit;
   const FluidResultsKokkos<DeviceType> res = kfluid->device_results();
   auto drho = res.drho;
@@ -106,6 +111,11 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
         for (int d = 0; d < 3; d++) {
           x(i, d) = r[d];
           v(i, d) = w[d];
+        }
+        if (normal.extent(0) > 0 && turn != 0.0) {
+          double n[3] = {normal(i, 0), normal(i, 1), normal(i, 2)};
+          phys::rotate_vector(mot.a, turn, n);
+          for (int d = 0; d < 3; d++) normal(i, d) = n[d];
         }
       }
       return;

@@ -19,6 +19,7 @@
 #include "sphlsm_row.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -37,6 +38,16 @@
 using namespace LAMMPS_NS;
 using namespace SPHLSM_NS;
 
+static const char cite_mdbc[] =
+    "pair_style sphlsm/fluid boundary mdbc: doi:10.1007/s40571-021-00403-3\n\n"
+    "@Article{English2022,\n"
+    " author = {A. English and J. M. Dom{\\'\\i}nguez and R. Vacondio and A. J. C. Crespo and P. K. Stansby and "
+    "S. J. Lind and L. Chiapponi and M. G{\\'o}mez-Gesteira},\n"
+    " title = {Modified dynamic boundary conditions ({mDBC}) for general-purpose smoothed particle hydrodynamics "
+    "({SPH}): application to tank sloshing, dam break and fish pass problems},\n"
+    " journal = {Computational Particle Mechanics},\n"
+    " year = 2022, volume = 9, pages = {1--15}\n}\n\n";
+
 /* ---------------------------------------------------------------------- */
 
 PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
@@ -46,8 +57,11 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
     near(nullptr), nstage(0), nmax(0), packed(nullptr), packed_f(nullptr)
 {
   params = {phys::KERNEL_WENDLAND, 3, phys::VISC_LAMINAR, phys::DIFF_NONE, 1, 0.0, 1.0e-6, 0.0, 0.0, 0.0, 0.0, 0.0,
-            0, 0.0, 0.0, PREC_DOUBLE};
+            0, 0.0, 0.0, PREC_DOUBLE, {0.0, 0.0, 0.0}};
   extrapolate = 0;
+  mdbc = 0;
+  inormal = -1;
+  mdbc_reach = 0.0;
   half_list = default_half_list();
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   comm_forward = 1;
@@ -134,12 +148,15 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
 
   comm->forward_comm(this);
   eos_all(nall);
+  if (mdbc) {    // the boundary particles' densities from their ghost nodes, then theirs anew
+    if (params.precision == PREC_DOUBLE) mdbc_boundaries<double>();
+    else mdbc_boundaries<float>();
+    repack_role(phys::ROLE_BOUNDARY);
+  }
   if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
     if (params.precision == PREC_DOUBLE) extrapolate_solids<double>();
     else extrapolate_solids<float>();
-    comm->forward_comm(this);
-    for (int i = 0; i < nall; i++)
-      if (roles[atom->type[i]] == phys::ROLE_SOLID) pack_atom(i);
+    repack_role(phys::ROLE_SOLID);
   }
 
   phys::sph_dispatch<phys::SPH_HOST_TERMS>(params, [&](auto variant) {
@@ -174,7 +191,7 @@ template <class Var, int VIRIAL, int HALF> void PairSPHLSMFluid::compute_pairs()
   const T *const pk = packed_as<T>();
   double **f = atom->f;
   const phys::FluidParams<T> prm = phys::fluid_params_as<T>(params);
-  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>(extrapolate);
+  const phys::SPHPairTable<T> table = phys::sph_pair_table<T>(extrapolate, mdbc);
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
@@ -263,6 +280,27 @@ void PairSPHLSMFluid::pack_atom(int i)
 }
 
 /* ----------------------------------------------------------------------
+   every owned particle of `role` takes the density that density(i, type,
+   jnum, neighbour, packed values, its density) gives from its row of the
+   full list (interface extrapolate, boundary mdbc)
+------------------------------------------------------------------------- */
+
+template <class T, class Density> void PairSPHLSMFluid::renew_densities(int role, Density density)
+{
+  const phys::sph_index_t<T> n = nmax;
+  const phys::SPHPackedView<T> packed_value = {packed_as<T>(), n};
+  double *rho = atom->dvector[irho];
+  const int *type = atom->type;
+  for (int ii = 0; ii < full_list->inum; ii++) {
+    const int i = full_list->ilist[ii];
+    if (roles[type[i]] != role) continue;
+    const int *const jlist = full_list->firstneigh[i];
+    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
+    rho[i] = density(i, type[i], full_list->numneigh[i], neighbour, packed_value, rho[i]);
+  }
+}
+
+/* ----------------------------------------------------------------------
    interface extrapolate: every owned SPH-LSM particle takes the density of
    the pressure extrapolated from the fluid in reach (Adami et al. 2012),
    held at or above 0 (no suction); with no fluid in reach it keeps its own
@@ -270,25 +308,45 @@ void PairSPHLSMFluid::pack_atom(int i)
 
 template <class T> void PairSPHLSMFluid::extrapolate_solids()
 {
-  const T *const pk = packed_as<T>();
-  const phys::sph_index_t<T> n = nmax;
-  const phys::SPHPackedView<T> packed_value = {pk, n};
-  double *rho = atom->dvector[irho];
-  const int *type = atom->type;
-  for (int ii = 0; ii < full_list->inum; ii++) {
-    const int i = full_list->ilist[ii];
-    const int t = type[i];
-    if (roles[t] != phys::ROLE_SOLID) continue;
-    const int *const jlist = full_list->firstneigh[i];
-    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
-    rho[i] = phys::sph_extrapolated_density(params.kernel, params.dim, params.h, gravity, i, full_list->numneigh[i],
-                                            neighbour, packed_value, rho[i], rho0[t], c0[t], gamma[t]);
-  }
+  const double *g = gravity;
+  renew_densities<T>(phys::ROLE_SOLID, [this, g](int i, int t, int jnum, auto neighbour, auto pk, double rho) {
+    return phys::sph_extrapolated_density(params.kernel, params.dim, params.h, g, i, jnum, neighbour, pk, rho,
+                                          rho0[t], c0[t], gamma[t]);
+  });
+}
+
+/* ----------------------------------------------------------------------
+   boundary mdbc: every owned boundary particle with a vector to its ghost
+   node takes the density interpolated there (phys::sph_mdbc_density); the
+   others keep DBC's
+------------------------------------------------------------------------- */
+
+template <class T> void PairSPHLSMFluid::mdbc_boundaries()
+{
+  double **normal = atom->darray[inormal];
+  renew_densities<T>(phys::ROLE_BOUNDARY, [this, normal](int i, int t, int jnum, auto neighbour, auto pk, double rho) {
+    if (!phys::mdbc_active(normal[i], params.h)) return rho;
+    return phys::sph_mdbc_density(params.kernel, params.dim, params.h, i, normal[i], jnum, neighbour, pk, rho0[t],
+                                  props[t].rho_floor);
+  });
+}
+
+/* ----------------------------------------------------------------------
+   after mdbc_boundaries or extrapolate_solids: the new densities to the
+   ghosts, and the particles of that role packed anew
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::repack_role(int role)
+{
+  comm->forward_comm(this);
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++)
+    if (roles[atom->type[i]] == role) pack_atom(i);
 }
 
 /* ----------------------------------------------------------------------
    pair_style sphlsm/fluid h [kernel K] [viscosity laminar nu | artificial alpha | none] [delta d]
-                           [repulsion D r0] [precision double|float|kahan]
+                           [repulsion D r0] [boundary dbc|mdbc] [precision double|float|kahan]
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::settings(int narg, char **arg)
@@ -302,9 +360,11 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.diffusion = phys::DIFF_NONE;
   params.repulsion = 0;
   params.precision = PREC_DOUBLE;
+  params.ghyd[0] = params.ghyd[1] = params.ghyd[2] = 0.0;
   nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
   params.rep_d = params.rep_r0sq = 0.0;
   extrapolate = 0;
+  mdbc = 0;
   half_list = default_half_list();
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   int iarg = 1;
@@ -368,6 +428,17 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       } else
         error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid interface must be continuity or extrapolate gx gy gz, got {}",
                    arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "hydrostatic") == 0) {
+      if (iarg + 4 > narg)
+        utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid hydrostatic (gx gy gz: the gravity vector)", error);
+      for (int d = 0; d < 3; d++) params.ghyd[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      iarg += 4;
+    } else if (strcmp(arg[iarg], "boundary") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid boundary", error);
+      if (strcmp(arg[iarg + 1], "dbc") == 0) mdbc = 0;
+      else if (strcmp(arg[iarg + 1], "mdbc") == 0) mdbc = 1;
+      else error->all(FLERR, iarg + 1, "Pair style sphlsm/fluid boundary must be dbc or mdbc, got {}", arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "neigh") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style sphlsm/fluid neigh", error);
       if (strcmp(arg[iarg + 1], "half") == 0) half_list = 1;
@@ -387,6 +458,8 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       error->all(FLERR, iarg, "Unknown pair_style sphlsm/fluid keyword {}", arg[iarg]);
   }
   params.eta2 = 0.01 * params.h * params.h;
+  if ((params.ghyd[0] != 0.0 || params.ghyd[1] != 0.0 || params.ghyd[2] != 0.0) && params.diffusion == phys::DIFF_NONE)
+    error->all(FLERR, "Pair style sphlsm/fluid hydrostatic corrects delta-SPH diffusion: give 'delta d' (d > 0) too");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -516,7 +589,7 @@ void PairSPHLSMFluid::init_style()
   init_checks();
   // the pair loop's list; interface extrapolate sums over every neighbour: a full list too
   neighbor->add_request(this, half_list ? NeighConst::REQ_DEFAULT : NeighConst::REQ_FULL);
-  if (extrapolate && half_list) neighbor->add_request(this, NeighConst::REQ_FULL)->set_id(1);
+  if (wants_full_list() && half_list) neighbor->add_request(this, NeighConst::REQ_FULL)->set_id(1);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -524,7 +597,7 @@ void PairSPHLSMFluid::init_style()
 void PairSPHLSMFluid::init_list(int id, NeighList *ptr)
 {
   if (id == 0) list = ptr;
-  if ((id == 0 && !half_list) || id == 1) full_list = ptr;    // interface extrapolate's (see init_style)
+  if ((id == 0 && !half_list) || id == 1) full_list = ptr;    // extrapolate's and mDBC's (see init_style)
 }
 
 /* ----------------------------------------------------------------------
@@ -553,6 +626,7 @@ void PairSPHLSMFluid::init_checks()
     props[i] = {rho0[i], c0[i], gamma[i], mass_scale[i], fixed_mass[i], rho_floor, roles[i]};
   }
   props[0] = {};
+  mdbc_checks();
   // the XSPH sum only if a fix uses it (fix sphlsm/integrate xsph epsilon > 0)
   params.xsph = 0;
   for (const auto &ifix : modify->get_fix_list()) {
@@ -569,7 +643,52 @@ double PairSPHLSMFluid::init_one(int i, int j)
 {
   if (setflag[i][j] == 0 && roles[i] != phys::ROLE_NONE && roles[j] != phys::ROLE_NONE)
     setflag[i][j] = 1;    // mixing: SPH types interact (as phys::sph_interacts says)
-  return 2.0 * params.h;
+  // mDBC: a boundary particle reaches the fluid around its ghost node; the pair loop stops at 2h
+  const bool ghost_reach = mdbc && ((roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_FLUID) ||
+                                    (roles[j] == phys::ROLE_BOUNDARY && roles[i] == phys::ROLE_FLUID));
+  return 2.0 * params.h + (ghost_reach ? mdbc_reach : 0.0);
+}
+
+/* ----------------------------------------------------------------------
+   boundary mdbc: the vectors to the ghost nodes exist, and the longest
+   sets the boundary-fluid cutoff (init_one)
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::mdbc_checks()
+{
+  inormal = -1;
+  mdbc_reach = 0.0;
+  if (!mdbc) return;
+  if (lmp->citeme) lmp->citeme->add(cite_mdbc);
+  int flag, cols;
+  inormal = atom->find_custom("sphlsm_normal", flag, cols);
+  if (inormal < 0 || flag != 1 || cols != 3)
+    error->all(FLERR, "Pair style sphlsm/fluid boundary mdbc requires each boundary particle's vector to its ghost "
+                      "node: add 'fix ID all property/atom d2_sphlsm_normal 3' and set it (doc/pair_sphlsm_fluid.rst, "
+                      "boundary mdbc)");
+  double **normal = atom->darray[inormal];
+  const int *type = atom->type;
+  double longest = 0.0;
+  int used = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (roles[type[i]] != phys::ROLE_BOUNDARY) continue;
+    const double *v = normal[i];
+    if (!std::isfinite(v[0] + v[1] + v[2]))
+      error->one(FLERR, "Pair style sphlsm/fluid boundary mdbc: atom {} has a ghost-node vector that is not a number",
+                 atom->tag[i]);
+    if (!phys::mdbc_active(v, params.h)) continue;
+    longest = MAX(longest, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    used++;
+  }
+  MPI_Allreduce(&longest, &mdbc_reach, 1, MPI_DOUBLE, MPI_MAX, world);
+  int total = 0;
+  MPI_Allreduce(&used, &total, 1, MPI_INT, MPI_SUM, world);
+  if (total == 0 && comm->me == 0)
+    error->warning(FLERR, "Pair style sphlsm/fluid boundary mdbc: no boundary particle has a ghost-node vector "
+                          "(d2_sphlsm_normal): every wall stays DBC");
+  if (comm->me == 0)
+    utils::logmesg(lmp, "SPH-LSM: mDBC on {} boundary particles (vectors shorter than 4h), ghost nodes up to {:.6g} "
+                   "away\n", total, mdbc_reach);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -626,10 +745,11 @@ void PairSPHLSMFluid::write_restart_settings(FILE *fp)
 {
   write_restart_header(fp, RESTART_VERSION);
   for (const int *v : {&params.kernel, &params.viscosity, &params.diffusion, &params.repulsion, &params.precision,
-                       &extrapolate, &half_list})
+                       &extrapolate, &half_list, &mdbc})
     write_field(fp, *v);
   for (const double *v : {&params.h, &params.nu0, &params.alpha, &params.delta, &params.eta2, &params.rep_d,
-                          &params.rep_r0sq, &gravity[0], &gravity[1], &gravity[2]})
+                          &params.rep_r0sq, &gravity[0], &gravity[1], &gravity[2], &params.ghyd[0], &params.ghyd[1],
+                          &params.ghyd[2]})
     write_field(fp, *v);
 }
 
@@ -640,13 +760,18 @@ void PairSPHLSMFluid::write_restart_settings(FILE *fp)
 
 void PairSPHLSMFluid::read_restart_settings(FILE *fp)
 {
-  read_restart_header(lmp, fp, RESTART_VERSION, "Pair style sphlsm/fluid");
+  const int version = read_restart_header(lmp, fp, RESTART_VERSION, "Pair style sphlsm/fluid", 2);
+  mdbc = 0;    // format 2: DBC
   for (int *v : {&params.kernel, &params.viscosity, &params.diffusion, &params.repulsion, &params.precision,
                  &extrapolate, &half_list})
     read_field(lmp, fp, *v);
+  if (version >= 3) read_field(lmp, fp, mdbc);
   for (double *v : {&params.h, &params.nu0, &params.alpha, &params.delta, &params.eta2, &params.rep_d,
                     &params.rep_r0sq, &gravity[0], &gravity[1], &gravity[2]})
     read_field(lmp, fp, *v);
+  params.ghyd[0] = params.ghyd[1] = params.ghyd[2] = 0.0;    // format 2: Molteni's term
+  if (version >= 3)
+    for (double &g : params.ghyd) read_field(lmp, fp, g);
   nmax = 0;    // the per-atom arrays anew at the next computation (their type follows the precision)
 }
 
@@ -663,7 +788,10 @@ std::string PairSPHLSMFluid::settings_line() const
   else if (params.viscosity == phys::VISC_ARTIFICIAL) line += fmt::format(" viscosity artificial {:.15g}", params.alpha);
   else line += " viscosity none";
   line += fmt::format(" delta {:.15g}", params.delta);
+  if (params.ghyd[0] != 0.0 || params.ghyd[1] != 0.0 || params.ghyd[2] != 0.0)
+    line += fmt::format(" hydrostatic {:.15g} {:.15g} {:.15g}", params.ghyd[0], params.ghyd[1], params.ghyd[2]);
   if (params.repulsion) line += fmt::format(" repulsion {:.15g} {:.15g}", params.rep_d, sqrt(params.rep_r0sq));
+  if (mdbc) line += " boundary mdbc";
   if (extrapolate)
     line += fmt::format(" interface extrapolate {:.15g} {:.15g} {:.15g}", gravity[0], gravity[1], gravity[2]);
   return line + fmt::format(" neigh {} precision {}", half_list ? "half" : "full", precisions[params.precision]);

@@ -63,7 +63,7 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   double *soundspeed;    // at the current density
   virtual void sync_results_host() {}    // the Kokkos form: the results made current on the host
 
-  static constexpr int RESTART_VERSION = 2;    // sphlsm_restart.h; 1: the raw parameter struct
+  static constexpr int RESTART_VERSION = 3;    // sphlsm_restart.h; 3: boundary mdbc; 1: the raw parameter struct
   SPHLSM_NS::phys::FluidParams<double> params;
   double *rho0, *c0, *gamma;     // per type
   double *mass_scale;            // per type: SPH mass / mass (rho0/rho_s for SPH-LSM types, else 1)
@@ -72,6 +72,9 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   int *roles;                    // per type: SPHLSM_NS::phys::SPHRole
   SPHLSM_NS::FluidTypeProps *props;    // per type: the above and the density floor, resolved (init_style)
   int extrapolate;               // 1: SPH-LSM pressures from the fluid's (interface extrapolate), 0: continuity
+  int mdbc;                      // 1: boundary densities from ghost nodes (boundary mdbc), 0: DBC's continuity
+  int inormal;                   // boundary mdbc: index of d2_sphlsm_normal, the vectors to the ghost nodes
+  double mdbc_reach;             // boundary mdbc: the longest such vector (init_style)
   int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form: half on a host space only
   // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)
   static int default_half_list()
@@ -84,7 +87,8 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   }
   double gravity[3];             // its gravity vector
   int irho;                      // index of d_rho
-  class NeighList *full_list;    // interface extrapolate's full list (`list` itself with neigh full)
+  class NeighList *full_list;    // interface extrapolate's and mDBC's full list (`list` itself with neigh full)
+  bool wants_full_list() const { return extrapolate || mdbc; }
   double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
   double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
   // neigh half: a row's neighbours' shares (phys::SPHScatter; in float too: a staged row of floats') and its
@@ -106,6 +110,7 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
 
   void allocate();
   void init_checks();
+  void mdbc_checks();
   std::string type_coeffs(int) const;
   std::string settings_line() const;
   virtual void grow_arrays(int);
@@ -113,6 +118,9 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   void eos_all(int nall);
   void pack_atom(int i);
   template <class T> void extrapolate_solids();
+  template <class T> void mdbc_boundaries();
+  template <class T, class Density> void renew_densities(int role, Density density);
+  void repack_role(int role);
   template <class Var, int VIRIAL, int HALF> void compute_pairs();    // Var: a phys::SPHVariant
 };
 

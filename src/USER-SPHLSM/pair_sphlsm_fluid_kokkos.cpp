@@ -112,7 +112,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
   auto request = neighbor->add_request(this, half_kk ? NeighConst::REQ_DEFAULT : NeighConst::REQ_FULL);
   request->set_kokkos_host(host);
   request->set_kokkos_device(device);
-  if (extrapolate && half_kk) {
+  if (wants_full_list() && half_kk) {
     auto full = neighbor->add_request(this, NeighConst::REQ_FULL);
     full->set_id(1);
     full->set_kokkos_host(host);
@@ -125,7 +125,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_style()
 template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::init_list(int id, NeighList *ptr)
 {
   if (id == 0) list = ptr;
-  if ((id == 0 && !half_kk) || id == 1) full_list = ptr;    // interface extrapolate's (see init_style)
+  if ((id == 0 && !half_kk) || id == 1) full_list = ptr;    // extrapolate's and mDBC's (see init_style)
 }
 
 /* ---------------------------------------------------------------------- */
@@ -170,8 +170,8 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   nlocal = atom->nlocal;
   rmass_flag = atom->rmass_flag;
   irho_kk = irho;
-  pair_table = phys::sph_pair_table<double>(extrapolate);
-  pair_table_f = phys::sph_pair_table<float>(extrapolate);
+  pair_table = phys::sph_pair_table<double>(extrapolate, mdbc);
+  pair_table_f = phys::sph_pair_table<float>(extrapolate, mdbc);
   params_f = phys::fluid_params_as<float>(params);
   vflag_global_on = vflag_global;
   vflag_atom_on = vflag_atom;
@@ -186,7 +186,7 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   d_ilist = k_list->d_ilist;
   d_numneigh = k_list->d_numneigh;
   const int inum = list->inum;
-  if (extrapolate) {
+  if (wants_full_list()) {
     auto k_full = static_cast<NeighListKokkos<DeviceType> *>(full_list);
     d_fneighbors = k_full->d_neighbors;
     d_filist = k_full->d_ilist;
@@ -196,15 +196,15 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
   copymode = 1;
   const int nall = atom->nlocal + atom->nghost;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidEOS>(0, nall), *this);
+  if (mdbc) {    // the boundary particles' densities from their ghost nodes, then theirs anew
+    atomKK->sync(execution_space, DARRAY_MASK);
+    d_normal = atomKK->k_darray.view_host()(inormal).k_view.template view<DeviceType>();
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidMDBC>(0, full_list->inum), *this);
+    repack_role_kk(phys::ROLE_BOUNDARY);
+  }
   if (extrapolate) {    // the SPH-LSM particles' densities from the fluid's pressure, then theirs anew
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidExtrapolate>(0, full_list->inum), *this);
-    atomKK->modified(execution_space, DVECTOR_MASK);
-    copymode = 0;
-    comm->forward_comm(this);
-    copymode = 1;
-    atomKK->sync(execution_space, DVECTOR_MASK);
-    dvector = atomKK->k_dvector.view<DeviceType>();
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidRepackSolid>(0, nall), *this);
+    repack_role_kk(phys::ROLE_SOLID);
   }
   EV_FLOAT ev;
   if (half_kk) {
@@ -335,11 +335,55 @@ KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::extrapolated_de
                                         packed_value, rho_old, p.rho0, p.c0, p.gamma);
 }
 
+/* ----------------------------------------------------------------------
+   boundary mdbc (as the plain style's mdbc_boundaries): an owned boundary
+   particle with a ghost node takes the density interpolated there
+------------------------------------------------------------------------- */
+
 template <class DeviceType>
-KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidRepackSolid,
-                                                                        const int &i) const
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidMDBC, const int &ii) const
 {
-  if (d_props(type(i)).role == phys::ROLE_SOLID) pack_atom_kk(i);
+  const int i = d_filist(ii);
+  const TypeProps &p = d_props(type(i));
+  const double n[3] = {d_normal(i, 0), d_normal(i, 1), d_normal(i, 2)};
+  if (p.role != phys::ROLE_BOUNDARY || !phys::mdbc_active(n, params.h)) return;
+  dvector(irho_kk, i) = d_packed_f.extent(0) > 0 ? mdbc_density<float>(i, p, n) : mdbc_density<double>(i, p, n);
+}
+
+template <class DeviceType>
+template <class T>
+KOKKOS_INLINE_FUNCTION double PairSPHLSMFluidKokkos<DeviceType>::mdbc_density(int i, const TypeProps &p,
+                                                                             const double n[3]) const
+{
+  const auto neighbour = neighbour_row(d_fneighbors, i);
+  const T *const pk = packed_as<T>();
+  const phys::sph_index_t<T> np = npacked;
+  const phys::SPHPackedView<T> packed_value = {pk, np};
+  return phys::sph_mdbc_density(params.kernel, params.dim, params.h, i, n, d_fnumneigh(i), neighbour, packed_value,
+                                p.rho0, p.rho_floor);
+}
+
+/* ----------------------------------------------------------------------
+   after the mDBC or extrapolate pass: the new densities to the ghosts,
+   and the particles of that role packed anew
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::repack_role_kk(int role)
+{
+  atomKK->modified(execution_space, DVECTOR_MASK);
+  copymode = 0;
+  comm->forward_comm(this);
+  copymode = 1;
+  atomKK->sync(execution_space, DVECTOR_MASK);
+  dvector = atomKK->k_dvector.view<DeviceType>();
+  repack = role;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidRepack>(0, atom->nlocal + atom->nghost), *this);
+}
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidRepack, const int &i) const
+{
+  if (d_props(type(i)).role == repack) pack_atom_kk(i);
 }
 
 /* ----------------------------------------------------------------------

@@ -23,7 +23,8 @@ namespace LAMMPS_NS {
 
 struct TagSPHLSMFluidEOS {};
 struct TagSPHLSMFluidExtrapolate {};
-struct TagSPHLSMFluidRepackSolid {};
+struct TagSPHLSMFluidMDBC {};
+struct TagSPHLSMFluidRepack {};
 template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
 template <class Var, int VIRIAL> struct TagSPHLSMFluidForceHalf {};
 struct TagSPHLSMFluidSumChunks {};
@@ -71,9 +72,12 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
 
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidEOS, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidExtrapolate, const int &) const;
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidRepackSolid, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidMDBC, const int &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidRepack, const int &) const;
+  void repack_role_kk(int role);    // public: it launches a kernel of this class
   KOKKOS_INLINE_FUNCTION void pack_atom_kk(int) const;
   template <class T> KOKKOS_INLINE_FUNCTION double extrapolated_density(int, const TypeProps &, double) const;
+  template <class T> KOKKOS_INLINE_FUNCTION double mdbc_density(int, const TypeProps &, const double[3]) const;
   template <class Var, int EVFLAG>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForce<Var, EVFLAG>, const int &, EV_FLOAT &) const;
   template <class Var, int VIRIAL>
@@ -105,7 +109,7 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   typename AT::t_neighbors_2d d_neighbors;
   typename AT::t_int_1d_randomread d_ilist;
   typename AT::t_int_1d_randomread d_numneigh;
-  typename AT::t_neighbors_2d d_fneighbors;    // the full list interface extrapolate reads (`list` when full)
+  typename AT::t_neighbors_2d d_fneighbors;    // the full list of extrapolate and mDBC (`list` when full)
   typename AT::t_int_1d_randomread d_filist;
   typename AT::t_int_1d_randomread d_fnumneigh;
   typename AT::t_int_1d d_sendlist;
@@ -145,6 +149,8 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   void compute_half();
 
   int nlocal, rmass_flag, first, irho_kk;
+  int repack = 0;    // the role TagSPHLSMFluidRepack packs anew
+  Kokkos::View<double **, Kokkos::LayoutRight, DeviceType> d_normal;    // boundary mdbc: d2_sphlsm_normal
   int vflag_global_on, vflag_atom_on;
   typedef Kokkos::DualView<double *[6], Kokkos::LayoutRight, DeviceType> tdual_virial;
   tdual_virial k_vatom;

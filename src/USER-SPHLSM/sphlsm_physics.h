@@ -424,9 +424,15 @@ namespace phys {
   /// pressure under a body resting on the floor leaks away and the body sinks
   /// into the wall (examples/boxdrop, rho_s = 1500: 1.1 cm in 1.4 s); diffused
   /// across the body and the fluid, the water film under that box was drawn
-  /// into it (17 fluid particles inside after 4 s).
-  SPHLSM_INLINE bool sph_diffuses(int role_a, int role_b)
+  /// into it (17 fluid particles inside after 4 s).  With `ghost_walls`
+  /// (boundary mdbc) none with a boundary particle either, as DualSPHysics'
+  /// diffusion term: such a wall's density is the fluid's, extrapolated with
+  /// its hydrostatic gradient, and Molteni's term, which has no hydrostatic
+  /// correction, would feed that gradient into the fluid with nothing to
+  /// balance it (the 2-D hydrostatic tank's pressure rose 3 % in 3 s).
+  SPHLSM_INLINE bool sph_diffuses(int role_a, int role_b, bool ghost_walls = false)
   {
+    if (ghost_walls && (role_a == ROLE_BOUNDARY || role_b == ROLE_BOUNDARY)) return false;
     return role_a != ROLE_SOLID && role_b != ROLE_SOLID;
   }
 
@@ -460,13 +466,13 @@ namespace phys {
     T interacts[SPH_NROLES * SPH_NROLES], diffuses[SPH_NROLES * SPH_NROLES], repels[SPH_NROLES * SPH_NROLES];
   };
 
-  template <class T> inline SPHPairTable<T> sph_pair_table(bool solid_walls)
+  template <class T> inline SPHPairTable<T> sph_pair_table(bool solid_walls, bool ghost_walls = false)
   {
     SPHPairTable<T> t;
     for (int a = 0; a < SPH_NROLES; a++)
       for (int b = 0; b < SPH_NROLES; b++) {
         t.interacts[SPH_NROLES * a + b] = sph_interacts(a, b) ? T(1) : T(0);
-        t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b) ? T(1) : T(0);
+        t.diffuses[SPH_NROLES * a + b] = sph_diffuses(a, b, ghost_walls) ? T(1) : T(0);
         t.repels[SPH_NROLES * a + b] = sph_repels(a, b, solid_walls) ? T(1) : T(0);
       }
     return t;
@@ -525,6 +531,7 @@ namespace phys {
     int repulsion;  ///< 1: wall repulsion between fluid and boundary particles (sph_repulsion)
     T rep_d, rep_r0sq;  ///< its strength D (m^2/s^2) and range r0^2
     int precision;  ///< Precision (sphlsm_params.h): the pair loop's arithmetic (sph_fluid_row)
+    T ghyd[3];      ///< gravity of delta-SPH's hydrostatic correction (Fourtakas et al. 2019); 0: Molteni's term
   };
 
 
@@ -532,7 +539,8 @@ namespace phys {
   template <class U, class T> inline FluidParams<U> fluid_params_as(const FluidParams<T> &p)
   {
     return {p.kernel, p.dim, p.viscosity, p.diffusion, p.xsph, U(p.h), U(p.nu0), U(p.alpha), U(p.delta), U(p.eta2),
-            U(p.hinv), U(p.norm), p.repulsion, U(p.rep_d), U(p.rep_r0sq), p.precision};
+            U(p.hinv), U(p.norm), p.repulsion, U(p.rep_d), U(p.rep_r0sq), p.precision,
+            {U(p.ghyd[0]), U(p.ghyd[1]), U(p.ghyd[2])}};
   }
 
   /// The value of a template parameter of the pair terms (sph_fluid_pair) and loop (sph_fluid_row) that
@@ -565,8 +573,10 @@ namespace phys {
   ///   Pi_ab = -alpha cbar mu_ab / rhobar, mu_ab = h v_ab.r_ab/(r^2 + eta^2) (approaching pairs);
   /// continuity, Eq. 3: drho_a/dt = m_b v_ab . grad_a W_ab (and a <-> b);
   /// XSPH (Monaghan 1989): a's velocity correction gains m_b/rhobar_ab (v_b - v_a) W_ab;
-  /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a)
-  ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del.
+  /// delta-SPH (Molteni & Colagrossi 2009): + 2 delta h cbar (m_b/rho_b) (rho_b - rho_a - rho^H_ba)
+  ///   (r_ba . grad_a W_ab)/(r^2 + eta^2), with r_ba = -del and, with prm.ghyd = g, Fourtakas et al.'s
+  ///   (2019) hydrostatic part rho^H_ba = rhobar g.(x_b - x_a)/cbar^2 (linear in the depth difference; 0
+  ///   without g): the term then leaves a fluid at rest in hydrostatic balance as it is.
   /// Forces are equal and opposite; mass and momentum are conserved.
   /// With REPEL, pairs that `repel` (sph_repels) add the wall repulsion, sph_repulsion.
   /// KERNEL, VISC, DIFF, XSPH and REPEL are compile-time copies of prm.kernel,
@@ -613,7 +623,9 @@ namespace phys {
     out.drho_a = b.mass * vdw;
     out.drho_b = a.mass * vdw;
     if (diff == DIFF_MOLTENI) {
-      const T d = prm.delta * prm.h * (a.cs + b.cs) * (b.rho - a.rho) * (-rdw) * inv_r2;
+      const T csum = a.cs + b.cs, gdel = prm.ghyd[0] * delx + prm.ghyd[1] * dely + prm.ghyd[2] * delz;
+      const T hyd = gdel * T(2) * rhosum / (csum * csum);    // rho_b^H - rho_a^H = -rhobar g.del / cbar^2
+      const T d = prm.delta * prm.h * csum * (b.rho - a.rho + hyd) * (-rdw) * inv_r2;
       const T on = diffuse ? T(1) : T(0);
       out.drho_a += on * d * b.mass / b.rho;
       out.drho_b -= on * d * a.mass / a.rho;
@@ -699,6 +711,15 @@ namespace phys {
     v[0] = omega * (a[1] * e[2] - a[2] * e[1]);
     v[1] = omega * (a[2] * e[0] - a[0] * e[2]);
     v[2] = omega * (a[0] * e[1] - a[1] * e[0]);
+  }
+
+  /// The vector n turned by the angle theta about the unit axis a (a wall's ghost-node vector on a rotor).
+  template <class T, class V> SPHLSM_INLINE void rotate_vector(const T a[3], T theta, V &&n)
+  {
+    const T zero[3] = {T(0), T(0), T(0)}, n0[3] = {T(n[0]), T(n[1]), T(n[2])};
+    T r[3], w[3];
+    rotate_about(zero, a, T(1), theta, n0, r, w);
+    for (int k = 0; k < 3; k++) n[k] = r[k];
   }
 
   /// A prescribed motion of boundary particles (fix sphlsm/integrate rotate,

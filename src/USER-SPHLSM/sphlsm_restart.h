@@ -29,11 +29,13 @@ namespace SPHLSM_NS {
 constexpr int RESTART_MAGIC = 0x4D534C53;    // "SLSM" in a little-endian file
 
 /// What to tell the user whose restart file has another format.
-inline std::string restart_advice(int found, int want)
+inline std::string restart_advice(int found, int want, int oldest = 0)
 {
-  return fmt::format("holds SPH-LSM restart format {}, this plugin reads format {}: restart it with the plugin that "
+  const std::string reads = oldest > 0 && oldest < want ? fmt::format("formats {} to {}", oldest, want)
+                                                        : fmt::format("format {}", want);
+  return fmt::format("holds SPH-LSM restart format {}, this plugin reads {}: restart it with the plugin that "
                      "wrote it, or start from the input script (or a data file written by that plugin)",
-                     found == 0 ? std::string("1 (unversioned)") : std::to_string(found), want);
+                     found == 0 ? std::string("1 (unversioned)") : std::to_string(found), reads);
 }
 
 /// A binary restart section (pair and bond styles): magic number and version, then the fields (write_field).
@@ -48,15 +50,19 @@ template <class T> inline void write_field(FILE *fp, const T &value)
   fwrite(&value, sizeof(T), 1, fp);
 }
 
-/// Rank 0 reads the header, every rank checks it: an error for another format.
-inline void read_restart_header(LAMMPS_NS::LAMMPS *lmp, FILE *fp, int version, const std::string &style)
+/// Rank 0 reads the header, every rank checks it: an error for a format other than oldest..version (oldest 0:
+/// version alone).  Returns the file's format.
+inline int read_restart_header(LAMMPS_NS::LAMMPS *lmp, FILE *fp, int version, const std::string &style,
+                               int oldest = 0)
 {
   int header[2] = {0, 0};
   if (lmp->comm->me == 0) LAMMPS_NS::utils::sfread(FLERR, header, sizeof(int), 2, fp, nullptr, lmp->error);
   MPI_Bcast(header, 2, MPI_INT, 0, lmp->world);
-  if (header[0] != RESTART_MAGIC || header[1] != version)
-    lmp->error->all(FLERR, "{}: the restart file {}", style, restart_advice(header[0] == RESTART_MAGIC ? header[1] : 0,
-                                                                            version));
+  const int lowest = oldest > 0 ? oldest : version;
+  if (header[0] != RESTART_MAGIC || header[1] < lowest || header[1] > version)
+    lmp->error->all(FLERR, "{}: the restart file {}", style,
+                    restart_advice(header[0] == RESTART_MAGIC ? header[1] : 0, version, oldest));
+  return header[1];
 }
 
 /// A field written by write_field: read on rank 0, broadcast.

@@ -468,6 +468,96 @@ namespace phys {
     return tait_density(p > 0.0 ? p : 0.0, rho0, c0, gamma);
   }
 
+  /// Whether a boundary particle takes its density from its ghost node under boundary mdbc: its vector n is
+  /// not zero and shorter than 4h.  Deeper than the kernel support (|n|/2 >= 2h: DualSPHysics' limit of
+  /// normals) no fluid particle reaches it, and the longest vector sets the boundary-fluid cutoff.
+  template <class V> SPHLSM_INLINE bool mdbc_active(const V &n, double h)
+  {
+    const double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    return nn > 0.0 && nn < 16.0 * h * h;
+  }
+
+  /// Below this |det A| the ghost node's linear fit is ill-posed and mDBC takes the Shepard mean
+  /// (DualSPHysics' determinant limit; A's entries are dimensionless sums of order 1).
+  constexpr double MDBC_DET_MIN = 1.0e-3;
+
+  /// mDBC (English, Dominguez, Vacondio et al. 2022, Comp. Part. Mech. 9,
+  /// Eqs. 12-15): the density of boundary particle i from its ghost node
+  /// g = x_i + n, n its vector to the node mirrored across the wall into the
+  /// fluid.  Over the fluid particles f within 2h of g, with V_f = m_f/rho_f,
+  /// the first-order corrected interpolation solves
+  ///   [sum V W           sum V (x_f - g)^T W       ] [rho_g     ]   [sum m W     ]
+  ///   [sum V grad W      sum V grad W (x_f - g)^T  ] [grad rho_g] = [sum m grad W]
+  /// (W = W(x_f - g), grad with respect to x_f; dim + 1 unknowns) and gives
+  /// rho_i = rho_g - n . grad rho_g; where |det| < MDBC_DET_MIN the Shepard
+  /// mean sum m W / sum V W; with no fluid in reach rho_dry (a dry wall).  The
+  /// result is held at or above rho_floor (no suction on the wall, as DBC's).
+  template <class Neigh, class Packed>
+  SPHLSM_INLINE double sph_mdbc_density(int kernel, int dim, double h, int i, const double n[3], int jnum,
+                                        const Neigh neigh, const Packed pk, double rho_dry, double rho_floor)
+  {
+    const double a = sph_kernel_norm(kernel, dim, h), hinv = 1.0 / h, cut2 = 4.0 * h * h;
+    const double g[3] = {double(pk(i, PK_X)) + n[0], double(pk(i, PK_X + 1)) + n[1], double(pk(i, PK_X + 2)) + n[2]};
+    const int m = dim + 1;
+    double A[4][4] = {}, b[4] = {};
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = neigh(jj);
+      if (int(pk(j, PK_ROLE)) != ROLE_FLUID) continue;
+      const double d[3] = {double(pk(j, PK_X)) - g[0], double(pk(j, PK_X + 1)) - g[1], double(pk(j, PK_X + 2)) - g[2]};
+      const double rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (rsq >= cut2) continue;
+      const double q = math::sqrt(rsq) * hinv;
+      const KernelOut<double> k = kernel == KERNEL_WENDLAND ? sph_kernel_q<double, KERNEL_WENDLAND>(q, a, hinv)
+                                                            : sph_kernel_q<double, KERNEL_CUBIC>(q, a, hinv);
+      const double mass = double(pk(j, PK_MASS)), vol = mass / double(pk(j, PK_RHO));
+      const double row[4] = {k.w, k.fac * d[0], k.fac * d[1], k.fac * d[2]};    // W, then grad W
+      for (int r = 0; r < m; r++) {
+        A[r][0] += vol * row[r];
+        for (int c = 1; c < m; c++) A[r][c] += vol * row[r] * d[c - 1];
+        b[r] += mass * row[r];
+      }
+    }
+    if (!(A[0][0] > 0.0)) return rho_dry;
+    const double shepard = b[0] / A[0][0];
+    // Gaussian elimination with partial pivoting; det = the pivots' product
+    double det = 1.0;
+    for (int c = 0; c < m; c++) {
+      int p = c;
+      for (int r = c + 1; r < m; r++)
+        if (math::fabs(A[r][c]) > math::fabs(A[p][c])) p = r;
+      if (p != c) {
+        for (int k = 0; k < m; k++) {
+          const double t = A[c][k];
+          A[c][k] = A[p][k];
+          A[p][k] = t;
+        }
+        const double t = b[c];
+        b[c] = b[p];
+        b[p] = t;
+        det = -det;
+      }
+      det *= A[c][c];
+      if (A[c][c] == 0.0) break;
+      for (int r = c + 1; r < m; r++) {
+        const double s = A[r][c] / A[c][c];
+        for (int k = c; k < m; k++) A[r][k] -= s * A[c][k];
+        b[r] -= s * b[c];
+      }
+    }
+    double rho = shepard;
+    if (math::fabs(det) >= MDBC_DET_MIN) {
+      double sol[4] = {};
+      for (int r = m - 1; r >= 0; r--) {
+        double s = b[r];
+        for (int k = r + 1; k < m; k++) s -= A[r][k] * sol[k];
+        sol[r] = s / A[r][r];
+      }
+      rho = sol[0];
+      for (int c = 1; c < m; c++) rho -= n[c - 1] * sol[c];
+    }
+    return rho > rho_floor ? rho : rho_floor;
+  }
+
 }    // namespace phys
 }    // namespace SPHLSM_NS
 
