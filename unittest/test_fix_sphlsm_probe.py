@@ -55,10 +55,33 @@ def test_no_water_is_no_number(tmp_path):
     assert np.isnan(p_edge) == (k_edge < 0.5)
 
 
+def test_wall_sensor(mode, tmp_path):
+    """A wall point on the floor reads the boundary particles' Shepard mean sum V p W / sum V W, computed here
+    from their gathered densities (the fluid's point beside it reads the water): between rho0 g H and
+    rho0 g (H + 2h), the floor particles' hydrostatic pressures below the face; NaN never, kernel sum beside."""
+    probes = "wall 0.2 0.0 point 0.2 0.0"
+    cmds = [c.replace("fix probe water", "fix probe all") for c in tank(2, tmp_path, probes)]
+    cmds = [c for c in cmds if not c.startswith("variable h")]
+    res = harness.run(mode, cmds, atoms=["x", "type", "d_rho"], variables=["p1", "p2"]).check()
+    x, t, rho = res["x"], res["type"], res["d_rho"]
+    h = fluid.smoothing_length(DP, 2)
+    c0 = 10.0 * (G * DEPTH) ** 0.5
+    B = c0 * c0 * 1000.0 / 7.0
+    r = np.hypot(x[:, 0] - 0.2, x[:, 1])
+    near = (t == 2) & (r < 2 * h)
+    w = (1.0 - 0.5 * r[near] / h) ** 4 * (2.0 * r[near] / h + 1.0) / rho[near]    # Wendland, up to its norm
+    p = B * ((rho[near] / 1000.0) ** 7 - 1.0)
+    expect = np.sum(w * p) / np.sum(w)
+    assert res.variables["p1"] == pytest.approx(expect, rel=1e-9)
+    assert 1000 * G * DEPTH < res.variables["p1"] < 1000 * G * (DEPTH + 2 * h)
+    data = np.loadtxt(tmp_path / "probes.txt")
+    assert data.shape == (3, 5) and np.all(np.isfinite(data[:, 1]))    # time, 2 pressures, 2 kernel sums
+
+
 @pytest.mark.parametrize("args, message", [
     ("0 point 0 0", "interval must be > 0, got 0"),
     ("10", "Illegal fix sphlsm/probe command: missing argument"),
-    ("10 file x.txt", "needs at least one 'point' or 'height'"),
+    ("10 file x.txt", "needs at least one 'point', 'wall' or 'height'"),
     ("10 point 0.1 0.1 threshold 1.5", "threshold must be in (0, 1), got 1.5"),
     ("10 height 0.1 zrange 1 0", "zrange needs zmin < zmax, got 1 0"),
     ("10 point 0.1 0.1 size 3", "Unknown fix sphlsm/probe keyword size"),

@@ -7,7 +7,9 @@
    Probes of an SPH fluid, as DualSPHysics' MeasureTool: pressure at points
    (Shepard-normalised kernel interpolation of the fluid particles'
    pressures, with the kernel sum sum_b (m_b/rho_b) W beside it; no water,
-   NaN, where that sum is below the threshold) and the height of the free
+   NaN, where that sum is below the threshold), at wall points (the same of
+   the boundary particles: a wall sensor, as English et al. 2022 read
+   pressures on mDBC walls; no threshold) and the height of the free
    surface along vertical lines (the highest point where the kernel sum
    reaches the threshold, 0.5 by default), written to a file every N steps.
 ------------------------------------------------------------------------- */
@@ -32,7 +34,7 @@ using namespace FixConst;
 using namespace SPHLSM_NS;
 
 /* ----------------------------------------------------------------------
-   fix ID group sphlsm/probe N file F [point x y z]... [height x y]...
+   fix ID group sphlsm/probe N file F [point x y z]... [wall x y z]... [height x y]...
        [zrange zmin zmax] [threshold t]
 ------------------------------------------------------------------------- */
 
@@ -50,15 +52,15 @@ FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/probe file", error);
       filename = arg[iarg + 1];
       iarg += 2;
-    } else if (strcmp(arg[iarg], "point") == 0) {
-      if (iarg + 1 + dim > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/probe point", error);
-      Point p = {{0.0, 0.0, 0.0}};
+    } else if (strcmp(arg[iarg], "point") == 0 || strcmp(arg[iarg], "wall") == 0) {
+      if (iarg + 1 + dim > narg) utils::missing_cmd_args(FLERR, fmt::format("fix sphlsm/probe {}", arg[iarg]), error);
+      Point p = {{0.0, 0.0, 0.0}, strcmp(arg[iarg], "wall") == 0 ? 1 : 0};
       for (int d = 0; d < dim; d++) p.x[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
       points.push_back(p);
       iarg += 1 + dim;
     } else if (strcmp(arg[iarg], "height") == 0) {
       if (iarg + dim > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/probe height", error);
-      Point p = {{0.0, 0.0, 0.0}};
+      Point p = {{0.0, 0.0, 0.0}, 0};
       for (int d = 0; d < dim - 1; d++) p.x[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
       lines.push_back(p);
       iarg += dim;
@@ -78,7 +80,7 @@ FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
     } else
       error->all(FLERR, iarg, "Unknown fix sphlsm/probe keyword {}", arg[iarg]);
   }
-  if (points.empty() && lines.empty()) error->all(FLERR, "Fix sphlsm/probe needs at least one 'point' or 'height'");
+  if (points.empty() && lines.empty()) error->all(FLERR, "Fix sphlsm/probe needs at least one 'point', 'wall' or 'height'");
   if (!lines.empty() && !have_range) {
     const int up = dim - 1;
     zmin = domain->boxlo[up];
@@ -94,10 +96,11 @@ FixSPHLSMProbe::FixSPHLSMProbe(LAMMPS *lmp, int narg, char **arg) :
     fp = fopen(filename.c_str(), "w");
     if (!fp) error->one(FLERR, "Fix sphlsm/probe cannot open file {}: {}", filename, utils::getsyserror());
     fprintf(fp, "# fix sphlsm/probe %s: time, pressure at", id);
-    for (const auto &p : points) fprintf(fp, " (%g %g %g)", p.x[0], p.x[1], p.x[2]);
+    for (const auto &p : points) fprintf(fp, " %s(%g %g %g)", p.wall ? "wall" : "", p.x[0], p.x[1], p.x[2]);
     fprintf(fp, ", free-surface height at");
     for (const auto &p : lines) fprintf(fp, " (%g %g)", p.x[0], p.x[1]);
-    fprintf(fp, ", kernel sum at each pressure point; pressure nan: kernel sum below %g, no water\n", threshold);
+    fprintf(fp, ", kernel sum at each pressure point (of the boundary particles at wall points); pressure nan: "
+                "kernel sum below %g, no water (not at wall points)\n", threshold);
   }
 }
 
@@ -168,10 +171,12 @@ void FixSPHLSMProbe::sample()
   const int nz = static_cast<int>((zmax - zmin) / dz) + 1;
   std::vector<double> sums(2 * np + nl * nz, 0.0), all(sums.size());
   for (int i = 0; i < nlocal; i++) {
-    if (!(amask[i] & groupbit) || props[type[i]].role != phys::ROLE_FLUID) continue;
+    const int role = props[type[i]].role;
+    if (!(amask[i] & groupbit) || (role != phys::ROLE_FLUID && role != phys::ROLE_BOUNDARY)) continue;
     const double vol = (rmass ? rmass[i] : mass[type[i]]) / rho[i];
     const int t = type[i];
     for (int n = 0; n < np; n++) {
+      if (points[n].wall != (role == phys::ROLE_BOUNDARY)) continue;    // wall points: boundary particles only
       const double dx = x[i][0] - points[n].x[0], dy = x[i][1] - points[n].x[1];
       const double dzp = dim == 3 ? x[i][2] - points[n].x[2] : 0.0;
       const double r = sqrt(dx * dx + dy * dy + dzp * dzp);
@@ -180,6 +185,7 @@ void FixSPHLSMProbe::sample()
       sums[2 * n] += w * phys::tait_pressure(rho[i], props[t].rho0, props[t].c0, props[t].gamma);
       sums[2 * n + 1] += w;
     }
+    if (role != phys::ROLE_FLUID) continue;
     for (int n = 0; n < nl; n++) {
       const double dx = x[i][0] - lines[n].x[0];
       const double dy = dim == 3 ? x[i][1] - lines[n].x[1] : 0.0;
@@ -197,7 +203,8 @@ void FixSPHLSMProbe::sample()
   MPI_Allreduce(sums.data(), all.data(), sums.size(), MPI_DOUBLE, MPI_SUM, world);
   // below the threshold the point is not in water: a Shepard sum of one or two edge particles is no pressure
   for (int n = 0; n < np; n++) {
-    values[n] = all[2 * n + 1] >= threshold ? all[2 * n] / all[2 * n + 1] : std::nan("");
+    const bool read = points[n].wall ? all[2 * n + 1] > 0.0 : all[2 * n + 1] >= threshold;
+    values[n] = read ? all[2 * n] / all[2 * n + 1] : std::nan("");
     values[np + nl + n] = all[2 * n + 1];
   }
   for (int n = 0; n < nl; n++) {

@@ -33,6 +33,7 @@ class FixSPHLSMProbe : public Fix {
  protected:
   struct Point {
     double x[3];
+    int wall;    // pressure from the boundary particles (a wall sensor), else from the fluid
   };
   std::vector<Point> points;       // pressure probes
   std::vector<Point> lines;        // free-surface probes: vertical lines through (x, y) (x in 2-D)
