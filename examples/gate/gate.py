@@ -10,10 +10,12 @@ and 0.4-0.49) clamped at its top, its free end 2.5 mm above the floor.  At
 dp = 2.5 mm the gate is 3 particles thick (0.005 m edge to edge) and its
 free length is 32 spacings, 0.080 m (the experiment's 0.079 m, +1.3 %).
 Writes the horizontal and vertical displacement of the free end (the centre
-of its 3 particles) every sample to gate2d.csv and to the summary.  The
-experiment's curves (Antoci et al. 2007, Fig. 6) are not stored here: compare
-against the paper; this case gates only stability.  Checked every 0.02 s:
-no atom lost, no NaN, fluid density within 3 % of rho0, total mass constant.
+of its 3 particles) every sample to gate2d.csv and to the summary, and
+compares the horizontal one with the experiment's six points
+(experiment_antoci2007.csv, Antoci et al. 2007, Fig. 6) reached by tend:
+each point's error, their root mean square (the issue's bar: 10 %, no point
+over 20 %).  Checked every 0.02 s: no atom lost, no NaN, fluid density
+within 3 % of rho0, total mass constant.
 """
 
 import argparse
@@ -31,8 +33,32 @@ from sphlsm.run import Checks, coupled_arguments, coupled_variables, metric, sta
 RHO0 = 1000.0
 
 
+def experiment():
+    """The experiment's (t s, x m) points."""
+    rows = [ln for ln in (HERE / "experiment_antoci2007.csv").read_text().splitlines() if not ln.startswith("#")]
+    d = np.array([[float(v) for v in ln.split(",")] for ln in rows[1:]])    # rows[0]: the column names
+    return d[:, 0], 1e-3 * d[:, 1]
+
+
+def against_experiment(history, tend):
+    """Metrics of the free end's horizontal displacement against the experiment's points up to tend: each
+    point's error (tolerance 20 %) and their root mean square (10 %); none if no point is reached."""
+    h = np.asarray(history)
+    te, xe = experiment()
+    keep = te <= tend + 1e-9
+    if not keep.any():
+        return []
+    ours = np.interp(te[keep], h[:, 0], h[:, 1])
+    err = ours / xe[keep] - 1.0
+    out = [metric(f"ux_t{t:.3f}", float(u), float(x), float(e), 0.20) for t, u, x, e in zip(te[keep], ours, xe[keep], err)]
+    rms = float(np.sqrt(np.mean(err ** 2)))
+    out.append(metric("ux_rms_vs_experiment", rms, 0.0, rms, 0.10))
+    return out
+
+
 def run(a, out=None):
-    extra = coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu), "-var", "cfac", str(a.cfac)]
+    extra = coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu), "-var", "cfac", str(a.cfac),
+                                    "-var", "walls", a.walls, "-var", "ddt", a.ddt]
     lmp = start(a.mode, HERE / "in.gate2d", extra, out / "log.gate2d" if out else None)
     checks = Checks(lmp, RHO0)
 
@@ -44,7 +70,7 @@ def run(a, out=None):
     hist, steps, wall = checks.drive(a.tend, a.chunk, 0.02, sample)
     lmp.close()
     h = np.array(first + hist)
-    return {"dp": a.dp, "E": a.E, "nu": a.nu, "zeta": a.zeta, "ct": a.ct, "sub": a.sub,
+    return {"dp": a.dp, "E": a.E, "nu": a.nu, "walls": a.walls, "ddt": a.ddt, "zeta": a.zeta, "ct": a.ct, "sub": a.sub,
             "ux_max": float(h[:, 1].max()), "t_ux_max": float(h[np.argmax(h[:, 1]), 0]),
             "uy_max": float(h[:, 2].max()), "t_uy_max": float(h[np.argmax(h[:, 2]), 0]),
             "nsub_median": float(np.median(h[1:, 3])), "history": h.tolist(), "checks": checks.rows,
@@ -58,6 +84,9 @@ def main(argv=None):
     ap.add_argument("--E", type=float, default=10.0e6)
     ap.add_argument("--nu", type=float, default=0.45)
     ap.add_argument("--cfac", type=float, default=10.0, help="c0 = cfac sqrt(g H)")
+    ap.add_argument("--walls", default="dbc", choices=["dbc", "mdbc"], help="tank walls: DBC or mDBC")
+    ap.add_argument("--ddt", default="molteni", choices=["molteni", "fourtakas"],
+                    help="delta-SPH: Molteni's term, or with Fourtakas' hydrostatic correction")
     a = ap.parse_args(argv)
     for name, length in (("gap of the free end above the floor", 0.0025), ("gate thickness", 0.005),
                          ("water column width", 0.1)):
@@ -73,14 +102,16 @@ def main(argv=None):
                metric("uy_max", r["uy_max"], None, None, None),
                *r["check_metrics"],
                # reached the end time (the last chunk may step past it): the error is the shortfall
-               metric("end_time", r["tend"], a.tend, min(0.0, r["tend"] / a.tend - 1), 0.01)]
+               metric("end_time", r["tend"], a.tend, min(0.0, r["tend"] / a.tend - 1), 0.01),
+               *against_experiment(r["history"], r["tend"])]
     print(f"free end: ux max {1e3 * r['ux_max']:.1f} mm at t = {r['t_ux_max']:.3f} s, uy max {1e3 * r['uy_max']:.1f} mm "
           f"at t = {r['t_uy_max']:.3f} s; {r['nsub_median']:.0f} sub-steps; max |rho/rho0-1| "
           f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.2f} s), stable {r['stable']} to "
           f"t = {r['tend']:.3f} s, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s")
     summary = write_summary(out, "gate2d", [r], metrics,
-                            "displacements of the free end in m; no experimental reference stored (Antoci et al. 2007, "
-                            "Fig. 6); steps are LAMMPS half steps; history rows: t, ux, uy, sub-steps, n_SPH-LSM")
+                            "displacements of the free end in m; ux_t* against Antoci et al. 2007, Fig. 6 "
+                            "(experiment_antoci2007.csv); steps are LAMMPS half steps; history rows: t, ux, uy, "
+                            "sub-steps, n_SPH-LSM")
     if out:
         np.savetxt(out / "gate2d.csv", np.array(r["history"])[:, :3], delimiter=",", header="t_s,ux_m,uy_m",
                    comments="")
@@ -92,6 +123,8 @@ def main(argv=None):
         fig, ax = plt.subplots(figsize=(6, 3.5))
         ax.plot(h[:, 0], 1e3 * h[:, 1], label="horizontal")
         ax.plot(h[:, 0], 1e3 * h[:, 2], label="vertical")
+        te, xe = experiment()
+        ax.plot(te, 1e3 * xe, "ko", label="horizontal, experiment (Antoci et al. 2007)")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("free-end displacement (mm)")
         ax.set_title(f"elastic gate, E = {a.E / 1e6:g} MPa, nu = {a.nu:g}")
