@@ -56,6 +56,18 @@ def against_experiment(history, tend):
     return out
 
 
+def quasi_static_tip(level, E, nu, L=0.079, t=0.005, z_free=0.0025, rho=RHO0, g=9.81):
+    """The free end's deflection (m) of a clamped plate strip (plane strain: D = E t^3 / (12 (1 - nu^2))) under
+    the hydrostatic pressure of water `level` m deep on one side: the unit-load integral
+    int p(s) s^2 (3L - s) / (6 D) ds, s from the clamp.  Linear, small deflection: what the gate would show if
+    it followed the water behind it without inertia."""
+    D = E * t ** 3 / (12.0 * (1.0 - nu * nu))
+    s = np.linspace(0.0, L, 401)
+    z = z_free + L - s
+    p = rho * g * np.clip(level - z, 0.0, None)
+    return float(np.trapezoid(p * s * s * (3 * L - s), s) / (6.0 * D))
+
+
 def run(a, out=None):
     extra = coupled_variables(a) + ["-var", "E", str(a.E), "-var", "nu", str(a.nu), "-var", "cfac", str(a.cfac),
                                     "-var", "walls", a.walls, "-var", "ddt", a.ddt]
@@ -64,7 +76,7 @@ def run(a, out=None):
 
     def sample(t):
         return [t, lmp.extract_variable("ux"), lmp.extract_variable("uy"), lmp.extract_fix("sph", 0, 1, 5),
-                lmp.extract_fix("iface", 0, 1, 3)]
+                lmp.extract_fix("iface", 0, 1, 3), lmp.extract_fix("level", 0, 1, 0)]
 
     first = [sample(0.0)]
     hist, steps, wall = checks.drive(a.tend, a.chunk, 0.02, sample)
@@ -73,7 +85,8 @@ def run(a, out=None):
     return {"dp": a.dp, "E": a.E, "nu": a.nu, "walls": a.walls, "ddt": a.ddt, "zeta": a.zeta, "ct": a.ct, "sub": a.sub,
             "ux_max": float(h[:, 1].max()), "t_ux_max": float(h[np.argmax(h[:, 1]), 0]),
             "uy_max": float(h[:, 2].max()), "t_uy_max": float(h[np.argmax(h[:, 2]), 0]),
-            "nsub_median": float(np.median(h[1:, 3])), "history": h.tolist(), "checks": checks.rows,
+            "nsub_median": float(np.median(h[1:, 3])), "history": h.tolist(),
+            "quasi_static": [[float(r[0]), quasi_static_tip(r[5], a.E, a.nu)] for r in h[1:]], "checks": checks.rows,
             "worst": checks.worst, "stable": checks.stable, "failure": checks.failure, "check_metrics": checks.metrics(),
             "steps": steps, "wall_s": wall, "particles": checks.natoms, "tend": float(h[-1, 0])}
 
@@ -111,10 +124,13 @@ def main(argv=None):
     summary = write_summary(out, "gate2d", [r], metrics,
                             "displacements of the free end in m; ux_t* against Antoci et al. 2007, Fig. 6 "
                             "(experiment_antoci2007.csv); steps are LAMMPS half steps; history rows: t, ux, uy, "
-                            "sub-steps, n_SPH-LSM")
+                            "sub-steps, n_SPH-LSM, water level behind the gate (m); quasi_static: t, the free end's "
+                            "deflection under that level's hydrostatic load, no inertia")
     if out:
-        np.savetxt(out / "gate2d.csv", np.array(r["history"])[:, :3], delimiter=",", header="t_s,ux_m,uy_m",
-                   comments="")
+        h = np.array(r["history"])[1:]
+        qs = np.array(r["quasi_static"])[:, 1]
+        np.savetxt(out / "gate2d.csv", np.column_stack([h[:, :3], h[:, 5], qs]), delimiter=",",
+                   header="t_s,ux_m,uy_m,water_level_m,ux_quasi_static_m", comments="")
     if out and a.plots:
         import matplotlib
         matplotlib.use("Agg")
@@ -125,6 +141,8 @@ def main(argv=None):
         ax.plot(h[:, 0], 1e3 * h[:, 2], label="vertical")
         te, xe = experiment()
         ax.plot(te, 1e3 * xe, "ko", label="horizontal, experiment (Antoci et al. 2007)")
+        qs = np.array(r["quasi_static"])
+        ax.plot(qs[:, 0], 1e3 * qs[:, 1], "--", label="quasi-static under the water level behind it")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("free-end displacement (mm)")
         ax.set_title(f"elastic gate, E = {a.E / 1e6:g} MPa, nu = {a.nu:g}")

@@ -5,7 +5,7 @@ against the series solution of the start-up flow (Morris et al. 1997):
   u(y, t) = F/(2 nu) y (L - y)
             - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2)
 
-    python3 poiseuille.py [--n 10 20 40] [--tend 1.0] [--mode plain|kk] [--out DIR]
+    python3 poiseuille.py [--n 10 20 40] [--tend 1.0] [--walls dbc|mdbc] [--mode plain|kk] [--out DIR]
 
 L = 1e-3 m, nu = 1e-6 m^2/s, F = 2e-4 m/s^2 (u_max = F L^2 / (8 nu) = 2.5e-5 m/s),
 n particles across, plates of boundary particles, laminar viscosity (it is
@@ -17,7 +17,9 @@ profile's norm; tolerance 3 % at n >= 80 across (the fluid issue's bar at the
 finest level, 80), 10 % coarser.  Measured: the error converges slowly (5.7,
 3.8, 2.9 % at 20, 40, 80 across, steady); the velocity is too high, most near
 the plates, as if the no-slip wall sat about dp/2 behind the first boundary
-layer (DBC and laminar viscosity).
+layer (DBC and laminar viscosity).  --walls mdbc: the plates' densities from
+ghost nodes mirrored across y = dp/2 and L - dp/2, halfway to the fluid
+(pair_style sphlsm/fluid boundary mdbc); their velocity stays zero.
 """
 
 import argparse
@@ -46,13 +48,13 @@ def series(y, t, terms=200):
     return u
 
 
-def commands(n, precision="double"):
+def commands(n, precision="double", walls="dbc"):
     dp = L / n
     h = fluid.smoothing_length(dp, 2)
     layers = int(-(-2 * h // dp))
     c0 = 100 * UMAX
     length = 10 * dp
-    return [
+    cmds = [
         "units si", "dimension 2", "boundary p f p", "atom_style atomic", "atom_modify map array",
         # boundary particles sit on the plates (y = 0, L) and beyond, where DBC puts
         # the no-slip wall; fluid particles at y = dp ... L - dp
@@ -64,16 +66,19 @@ def commands(n, precision="double"):
         "create_atoms 2 region plates",
         f"mass * {RHO0 * dp * dp}", "fix rho all property/atom d_rho ghost yes", f"set group all d_rho {RHO0}",
         "reset_atoms id sort yes",
-        f"pair_style sphlsm/fluid {h!r} viscosity laminar {NU} precision {precision}",
+        f"pair_style sphlsm/fluid {h!r} viscosity laminar {NU} precision {precision} boundary {walls}",
         f"pair_coeff 1 1 {RHO0} {c0}", f"pair_coeff 2 2 {RHO0} {c0} boundary",
         "comm_modify vel yes", f"neighbor {0.1 * h} bin", "group water type 1",
         f"fix body water gravity {F} vector 1 0 0", "fix sph all sphlsm/integrate xsph 0",
-        "fix 2d all enforce2d", "thermo 500", "run 0"], h
+        "fix 2d all enforce2d", "thermo 500", "group plates type 2"]
+    if walls == "mdbc":
+        cmds += fluid.box_normals("plates", [None, (0.5 * dp, L - 0.5 * dp), None])
+    return cmds + ["run 0"], h
 
 
-def run(n, tend=1.0, mode="plain", times=(0.05, 0.2), precision="double"):
+def run(n, tend=1.0, mode="plain", times=(0.05, 0.2), precision="double", walls="dbc"):
     lmp = instance(mode)
-    cmds, h = commands(n, precision)
+    cmds, h = commands(n, precision, walls)
     lmp.commands_list(cmds)
     checkpoints = sorted(set(list(times) + [tend]))
     errors, steps, t0 = {}, 0, time.perf_counter()
@@ -103,11 +108,12 @@ def main(argv=None):
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--precision", default="double", choices=["double", "float", "kahan"],
                     help="pair_style sphlsm/fluid precision: the pair loop's arithmetic")
+    ap.add_argument("--walls", default="dbc", choices=["dbc", "mdbc"])
     ap.add_argument("--out")
     a = ap.parse_args(argv)
     runs, metrics = [], []
     for n in a.n:
-        r = run(n, a.tend, a.mode, precision=a.precision)
+        r = run(n, a.tend, a.mode, precision=a.precision, walls=a.walls)
         runs.append(r)
         for t, e in r["errors"].items():
             tol = 0.03 if n >= 80 else 0.10
