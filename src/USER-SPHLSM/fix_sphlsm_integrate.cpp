@@ -305,8 +305,7 @@ template <int PHASE> void FixSPHLSMIntegrate::advance()
   double **x0 = atom->darray[ix0];
   const double tnow = now();
   double **normal = inormal >= 0 ? atom->darray[inormal] : nullptr;
-  const double turn = motion.omega * (tnow - normal_t);    // of the ghost-node vectors since they last held
-  normal_t = tnow;
+  const double turn = normal_turn(tnow);
 
   for (int i = 0; i < nlocal; i++) {
     if (!(amask[i] & groupbit)) continue;
@@ -643,6 +642,18 @@ void FixSPHLSMIntegrate::restart(char *buf)
   phase = static_cast<int>(list[2]);
   dt_full = list[3];
   move_t0 = list[4];
+}
+
+/* ----------------------------------------------------------------------
+   boundary mdbc's ghost-node vectors of the rotating group: the angle
+   they turn by from when they last held to tnow (both forms of advance)
+------------------------------------------------------------------------- */
+
+double FixSPHLSMIntegrate::normal_turn(double tnow)
+{
+  const double turn = motion.omega * (tnow - normal_t);
+  normal_t = tnow;
+  return turn;
 }
 
 /* ----------------------------------------------------------------------

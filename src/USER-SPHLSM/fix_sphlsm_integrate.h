@@ -63,6 +63,7 @@ class FixSPHLSMIntegrate : public Fix {
   int ix0;                   // per-atom positions at the origin
   int inormal;               // boundary mdbc's ghost-node vectors (d2_sphlsm_normal), turned with a rotation; -1: none
   double normal_t;           // simulation time at which they hold
+  double normal_turn(double tnow);    // the angle they turn by to hold at tnow (then they hold there)
   double now() const;        // simulation time at the end of the current LAMMPS step
   void setup_motion();
   void check_atoms();

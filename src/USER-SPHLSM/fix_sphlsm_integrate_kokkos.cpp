@@ -81,8 +81,7 @@ template <class DeviceType> template <int PHASE> void FixSPHLSMIntegrateKokkos<D
   // boundary mdbc's ghost-node vectors turn with a rotation (an empty view: none)
   decltype(x0) normal;
   if (inormal >= 0) normal = atomKK->k_darray.view_host()(inormal).k_view.template view<DeviceType>();
-  const double turn = motion.omega * (now() - normal_t);
-  normal_t = now();
+  const double turn = normal_turn(now());
   const int rbit = movebit;
   const FluidResultsKokkos<DeviceType> res = kfluid->device_results();
   auto drho = res.drho;

@@ -346,7 +346,8 @@ void PairSPHLSMFluid::repack_role(int role)
 
 /* ----------------------------------------------------------------------
    pair_style sphlsm/fluid h [kernel K] [viscosity laminar nu | artificial alpha | none] [delta d]
-                           [repulsion D r0] [boundary dbc|mdbc] [precision double|float|kahan]
+                           [hydrostatic gx gy gz] [repulsion D r0] [interface ...] [boundary dbc|mdbc]
+                           [neigh half|full] [precision double|float|kahan]
 ------------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::settings(int narg, char **arg)
@@ -458,7 +459,7 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
       error->all(FLERR, iarg, "Unknown pair_style sphlsm/fluid keyword {}", arg[iarg]);
   }
   params.eta2 = 0.01 * params.h * params.h;
-  if ((params.ghyd[0] != 0.0 || params.ghyd[1] != 0.0 || params.ghyd[2] != 0.0) && params.diffusion == phys::DIFF_NONE)
+  if (hydrostatic_diffusion() && params.diffusion == phys::DIFF_NONE)
     error->all(FLERR, "Pair style sphlsm/fluid hydrostatic corrects delta-SPH diffusion: give 'delta d' (d > 0) too");
 }
 
@@ -788,7 +789,7 @@ std::string PairSPHLSMFluid::settings_line() const
   else if (params.viscosity == phys::VISC_ARTIFICIAL) line += fmt::format(" viscosity artificial {:.15g}", params.alpha);
   else line += " viscosity none";
   line += fmt::format(" delta {:.15g}", params.delta);
-  if (params.ghyd[0] != 0.0 || params.ghyd[1] != 0.0 || params.ghyd[2] != 0.0)
+  if (hydrostatic_diffusion())
     line += fmt::format(" hydrostatic {:.15g} {:.15g} {:.15g}", params.ghyd[0], params.ghyd[1], params.ghyd[2]);
   if (params.repulsion) line += fmt::format(" repulsion {:.15g} {:.15g}", params.rep_d, sqrt(params.rep_r0sq));
   if (mdbc) line += " boundary mdbc";

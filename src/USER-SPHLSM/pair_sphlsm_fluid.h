@@ -89,6 +89,7 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   int irho;                      // index of d_rho
   class NeighList *full_list;    // interface extrapolate's and mDBC's full list (`list` itself with neigh full)
   bool wants_full_list() const { return extrapolate || mdbc; }
+  bool hydrostatic_diffusion() const { return params.ghyd[0] != 0.0 || params.ghyd[1] != 0.0 || params.ghyd[2] != 0.0; }
   double **vhalf;                // per atom: its halves of its pairs' virials (compute_pairs)
   double *acc;                   // per atom: its sums in compute_pairs (phys::SPHScatter)
   // neigh half: a row's neighbours' shares (phys::SPHScatter; in float too: a staged row of floats') and its
