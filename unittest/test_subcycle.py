@@ -87,9 +87,11 @@ def test_modes_agree(mode, subcycled):
 
 
 def test_errors(mode):
+    # a lattice but no fix sphlsm/solid: the bond style asks for it (with no body at all, subcycle yes only
+    # warns, as a body may be read in later: test_whale_turbine.py::test_scene_develops_then_releases)
     cmds = [c for c in closed_box(steps=0, integrate="subcycle yes") if not c.startswith("fix solid")]
     res = harness.run(mode, [c for c in cmds if "f_iface" not in c and not c.startswith("fix iface")])
-    assert res.error and "subcycle yes needs a fix sphlsm/solid" in res.error
+    assert res.error and "requires a fix sphlsm/solid" in res.error
     res = harness.run(mode, closed_box(steps=0, integrate="subcycle maybe"))
     assert res.error and "Expected boolean parameter" in res.error
 

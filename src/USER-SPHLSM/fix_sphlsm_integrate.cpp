@@ -191,8 +191,10 @@ void FixSPHLSMIntegrate::init()
   }
   solidbit = 0;
   for (const auto &ifix : modify->get_fix_by_style("^sphlsm/solid")) solidbit |= ifix->groupbit;
-  if (subcycle && !solidbit)
-    error->all(FLERR, "Fix sphlsm/integrate subcycle yes needs a fix sphlsm/solid (its group is what sub-cycles)");
+  // a body may come later (read_data add between runs): until then one step for all, said once per run
+  if (subcycle && !solidbit && comm->me == 0)
+    error->warning(FLERR, "Fix sphlsm/integrate subcycle yes: no fix sphlsm/solid (its group is what sub-cycles) "
+                   "yet: nothing sub-cycles");
   if (subcycle && !force->bond)
     error->all(FLERR, "Fix sphlsm/integrate subcycle yes needs a bond style (the lattice forces are the fast ones)");
 }
@@ -211,6 +213,8 @@ void FixSPHLSMIntegrate::setup(int /*vflag*/)
   if (phase == 0 && dt_full <= 0.0) compute_dt();
   if (phase == 0 && !variable_dt) check_fixed_dt();
   if (dt_full > 0.0) set_timestep(dt_full);
+  // a body may have been read in (read_data add) or changed between runs: its limit as it is now
+  if (subcycle) dts[DT_SOLID] = solid_limit();
   update_nsub();
 }
 
