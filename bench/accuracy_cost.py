@@ -204,10 +204,12 @@ CASES = {
                       "(--delta)",
                       lambda s, point: next(x["value"] for x in s["metrics"] if x["name"] == "rho_dev"),
                       [P("dp=0.2 0.03 s", ["--quick", "--tend", "0.03"], 0.2)],
-                      [P(f"dp={d} 0.4 s", ["--dp", str(d)], d) for d in (0.2, 0.16, 0.12)]
+                      # the resolution at Mach 0.1 (the scene's default is 0.05), then the means of holding the density
+                      [P(f"dp={d} 0.4 s", ["--dp", str(d), "--mach", "0.1"], d) for d in (0.2, 0.16, 0.12)]
                       + [P(f"dp=0.12 0.4 s {name}", ["--dp", "0.12", *args], 0.12, option=True)
-                         for name, args in (("delta 0.1", ["--delta", "0.1"]), ("Mach 0.05", ["--mach", "0.05"]),
-                                            ("Mach 0.035", ["--mach", "0.035"]))]),
+                         for name, args in (("delta 0.1", ["--delta", "0.1", "--mach", "0.1"]),
+                                            ("Mach 0.05", ["--mach", "0.05"]), ("Mach 0.035", ["--mach", "0.035"]),
+                                            ("Mach 0.03", ["--mach", "0.03"]))]),
 }
 
 

@@ -137,3 +137,98 @@ def test_scene_with_open_boundaries(mode, tmp_path):
     assert m["water_entered"]["value"] > 0 and m["water_left"]["value"] > 0
     h = np.loadtxt(out / "history.csv", delimiter=",", skiprows=1)
     assert 1.5 < h[-1, 4] <= 3.5                                     # slowed by the water, faster than the current
+
+
+def _driver():
+    sys.path.insert(0, str(EXAMPLE))
+    import whale_turbine
+    return whale_turbine
+
+
+def test_settled_passage_means():
+    """The development's criterion (whale_turbine.settled): a probe that relaxes to U as A exp(-t/tau) under a
+    blade-passage oscillation of period T.  Over whole passages the oscillation averages out (sampled
+    evenly); passage j's mean is U + C exp(-jT/tau), C = A tau/T (1 - exp(-T/tau)), and the flow is settled
+    from the first passage k (of 15, at least 3 before the end) with C (exp(-kT/tau) - exp(-14T/tau)) <= 2 %
+    of U.  A slow drift (tau = 30 s: 5 % of U over the last revolution) has not settled."""
+    wt = _driver()
+    U, A, T, n = 1.5, 1.0, 4.0 / 3.0, 15
+    t = np.arange(1, 400 * n + 1) * (T / 400)                     # 15 passages, 400 samples each
+
+    def record(tau):
+        v = U + A * np.exp(-t / tau) + 0.5 * np.sin(2 * np.pi * t / T)
+        return np.column_stack([t, np.tile(v[:, None], (1, 9)), np.zeros((len(t), 4))])
+
+    for tau in (2.0, 1.0):
+        r = wt.settled(record(tau), T, U)
+        C = A * tau / T * (1 - math.exp(-T / tau))
+        k = next(k for k in range(n - 2) if C * (math.exp(-k * T / tau) - math.exp(-(n - 1) * T / tau)) <= 0.02 * U)
+        assert k > 1 and r["t_settled"] == pytest.approx(k * T, rel=1e-12)
+        # the samples' mean against the integral's (400 samples a passage: a few 1e-8)
+        assert r["means"][-1][0] == pytest.approx(U + C * math.exp(-(n - 1) * T / tau), abs=1e-6)
+    r = wt.settled(record(30.0), T, U)
+    assert r["t_settled"] is None and r["last_change"] > 0
+
+
+def test_scene_develops_then_releases(mode, tmp_path):
+    """--develop: the rotor turns in the current with no whale, then the whale is read in (include.release:
+    IDs after all others, the water where it is taken out) and the scene goes on.  The coarse --quick block
+    (not the rotor disc: the mechanism, not the flow), 0.02 s each, timed (--hit 0.26) so that the whale's
+    azimuth lies midway between two blades (none near the small block): stable in both stages, the
+    upstream probe reads the current within 1 %, the water taken out is the water lattice's sites, carried
+    by the current to the release, within 0.9 dp of the whale's particles (to 1 %), mass accounted for after
+    the release to 1e-12, the whale's particles of their tissues, swimming at the current plus its speed."""
+    if mode == "mpi":
+        out = tmp_path / "mpi"
+        proc = subprocess.run([sys.executable, str(EXAMPLE / "whale_turbine.py"), "--quick", "--develop", "0.02",
+                               "--hit", "0.26", "--build-only", "--out", str(out)], capture_output=True, text=True,
+                              timeout=harness.scaled(300))
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        scn = json.loads((out / "scene.json").read_text())
+        mp = 1000.0 * scn["variables"]["dp"] ** 3
+        cmds = [f'variable {k} index "{v}"' for k, v in scn["variables"].items()]
+        cmds += ["variable drive index 1", f"include {EXAMPLE / 'in.whale-turbine'}", "run 0 post no",
+                 "run 100 post no", f"include {EXAMPLE / 'include.release'}", f"include {EXAMPLE / 'include.whale'}",
+                 "run 0 post no", "variable m0 equal $(mass(all))", "variable made0 equal $(f_io[1]-f_io[2])",
+                 "run 100 post no", "variable m equal mass(all)", "variable made equal f_io[1]-f_io[2]",
+                 "variable nw equal count(whale)", "variable t equal time"]
+        # (the IDs are not consecutive after the release: no per-atom gather)
+        cmds += ["variable xlo equal bound(all,xmin)", "variable xhi equal bound(all,xmax)"]
+        res = harness.run("mpi", cmds, variables=["m", "m0", "made", "made0", "nw", "t", "xlo", "xhi"]).check()
+        v = res.variables
+        assert v["nw"] == scn["nwhale"] and v["t"] > 0.0 and np.isfinite([v["xlo"], v["xhi"]]).all()
+        assert v["m"] == pytest.approx(v["m0"] + (v["made"] - v["made0"]) * mp, rel=1e-12)
+        return
+    m, out = short_run(mode, tmp_path, extra=["--develop", "0.02", "--tend", "0.02", "--hit", "0.26"])
+    for s in ("", "_develop"):
+        assert m["stable" + s]["value"] == 1.0
+        assert m["rho_dev" + s]["value"] < 0.03
+        assert m["mass_dev" + s]["value"] < 1e-12
+    assert m["tissues_kept"]["value"] == 1.0 and m["end_time"]["pass"]
+    assert "nothing sub-cycles" in (out / "log.lammps").read_text()   # until the whale's fix sphlsm/solid
+    d = np.loadtxt(out / "develop.csv", delimiter=",", skiprows=1)
+    assert np.isfinite(d).all() and d[-1, 0] >= 0.02
+    assert d[-1, 1] == pytest.approx(1.5, rel=0.01)                  # p1: the current, upstream of everything
+    h = np.loadtxt(out / "history.csv", delimiter=",", skiprows=1)
+    assert h[0, 0] >= 0.02 and np.isfinite(h).all()                # the first row: the release
+    # the water taken out for the whale: the water's sites, moved on by the current, within 0.9 dp of it
+    from scipy.spatial import cKDTree
+    xw = _atoms(out / "whale.data")
+    xa = _atoms(out / "whale-turbine.data", types=(1,)) + [1.5 * h[0, 0], 0.0, 0.0]
+    near = np.isfinite(cKDTree(xw).query(xa, distance_upper_bound=0.9 * 0.2)[0]).sum()
+    assert m["water_made_room"]["value"] == pytest.approx(near, rel=0.01)
+    assert h[-1, 4] == pytest.approx(3.5, abs=0.5)
+
+
+def _atoms(path, types=None):
+    """Positions of a data file's atoms (of `types`)."""
+    lines = path.read_text().splitlines()
+    i = lines.index("Atoms # bond") + 2
+    rows = []
+    for ln in lines[i:]:
+        if not ln.strip():
+            break
+        f = ln.split()
+        if types is None or int(f[2]) in types:
+            rows.append([float(c) for c in f[3:6]])
+    return np.array(rows)

@@ -61,6 +61,12 @@ def gather(lmp):
     return concat("x", 1, 3)[order].copy(), types, concat("d_rho", 1, 1)[order].copy(), m
 
 
+def gather_ids(lmp):
+    """The atom IDs, ascending: the order of gather()'s rows."""
+    import numpy as np
+    return np.sort(np.ctypeslib.as_array(lmp.gather_concat("id", 0, 1)).reshape(lmp.get_natoms()))
+
+
 class Checks:
     """The stability checks of the coupled examples, taken now and then over a
     run: no atom lost, no NaN, the largest |rho/rho0 - 1| of the fluid (type
@@ -121,7 +127,7 @@ class Checks:
         the checks, and call check(x, types) for the caller's own.  Stops early
         when a check or LAMMPS fails.  Returns (history rows, steps, wall s)."""
         import time
-        hist, steps, next_check = [], 0, every
+        hist, steps, next_check = [], 0, self.lmp.get_thermo("time") + every
         t0 = time.perf_counter()
         while self.lmp.get_thermo("time") < tend:
             if not self.advance(chunk):

@@ -62,7 +62,10 @@ def _hub(dp, hub_radius, hub_length, layers):
     return g[(depth >= 0.0) & (depth < layers * dp)]
 
 
-def rotor(dp, radius=9.0, hub_radius=1.0, hub_length=3.0, blades=3, phase=0.0, root_chord=1.6, tip_chord=0.6,
+RADIUS = 9.0        # m: the rotor's tip radius (18 m across)
+
+
+def rotor(dp, radius=RADIUS, hub_radius=1.0, hub_length=3.0, blades=3, phase=0.0, root_chord=1.6, tip_chord=0.6,
           root_twist=20.0, tip_twist=4.0, min_layers=3, r_min=None):
     """Boundary-particle positions (n x 3) of the rotor and the blade index of each (-1 for the hub).
     r_min: build the blades only from that radius out (a scene whose fluid is far from the hub)."""
