@@ -142,11 +142,17 @@ def rotor(extra=(), integrate="xsph 0.5"):
     return cmds
 
 
-def rotated(x0, t):
-    c, s = np.cos(OMEGA * t), np.sin(OMEGA * t)
+def rotated(x0, t, spinup=0.0):
+    """The exact rotation about P at OMEGA, t after the origin; with a spin-up over `spinup` the angle is
+    OMEGA t^2 / (2 spinup) up to it (angular velocity OMEGA t / spinup), OMEGA (t - spinup / 2) after."""
+    if spinup and t < spinup:
+        theta, w = 0.5 * OMEGA * t * t / spinup, OMEGA * t / spinup
+    else:
+        theta, w = OMEGA * (t - 0.5 * spinup), OMEGA
+    c, s = np.cos(theta), np.sin(theta)
     d = x0 - np.array(P)
     r = np.array(P) + np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1], d[:, 2]], axis=1)
-    v = OMEGA * np.stack([-(r[:, 1] - P[1]), r[:, 0] - P[0], np.zeros(len(r))], axis=1)
+    v = w * np.stack([-(r[:, 1] - P[1]), r[:, 0] - P[0], np.zeros(len(r))], axis=1)
     return r, v
 
 
@@ -170,6 +176,21 @@ def test_rotate_follows_the_rotation(mode, blade_start):
     assert np.abs(res["v"][blade] - v).max() <= 1e-10
     water = ~blade & (x0[:, 0] < 0.1) & (x0[:, 1] > 0)
     assert np.abs(res["x"][water] - x0[water]).max() > 1e-3   # the water moved on its own
+
+
+@pytest.mark.parametrize("spinup", [1.0, 0.004])
+def test_rotate_spins_up(mode, blade_start, spinup):
+    """spinup TS: the angular velocity ramps linearly from 0 to omega over TS, exactly: after 200 variable
+    steps the blade is where the ramped rotation puts it, during the ramp (TS = 1 s) and after it (4 ms)."""
+    x0, blade = blade_start
+    cmds = [c + f" spinup {spinup}" if c.startswith("fix sph all") else c for c in rotor(["run 200"])]
+    res = harness.run(mode, cmds, atoms=["x", "v"], variables=["t"]).check()
+    t = res.variables["t"]
+    assert (t < spinup) == (spinup == 1.0)
+    r, v = rotated(x0[blade], t, spinup)
+    assert np.abs(res["x"][blade] - r).max() <= 1e-12
+    assert np.abs(res["v"][blade] - v).max() <= 1e-10
+    assert np.abs(res["x"][blade] - rotated(x0[blade], t)[0]).max() > 1e-4      # not the unramped rotation
 
 
 def test_rotate_restart(mode, tmp_path):
@@ -210,11 +231,18 @@ def test_linear_and_wiggle_combine_with_the_rotation(mode, blade_start):
     (" linear water 1 0 0", "is not the group blade of the other motion keywords"),
     (" wiggle blade 0 0.01 0 0", "wiggle period must be > 0"),
     (" linear blade 1 0", "Illegal fix sphlsm/integrate linear"),
+    (" spinup 0", "spinup must be a time > 0"),
 ])
 def test_motion_bad_input(extra, message):
     cmds = [c + extra if c.startswith("fix sph all") else c for c in rotor(["run 0"])]
     res = harness.run("plain", cmds)
     assert res.error is not None and message in res.error, res.error
+
+
+def test_spinup_needs_rotate():
+    cmds = [c.split(" rotate ")[0] + " spinup 0.1" if c.startswith("fix sph all") else c for c in rotor(["run 0"])]
+    res = harness.run("plain", cmds)
+    assert res.error is not None and "add rotate or drop spinup" in res.error, res.error
 
 
 @pytest.mark.parametrize("change, message", [

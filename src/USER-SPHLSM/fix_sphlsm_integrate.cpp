@@ -43,7 +43,7 @@ using namespace SPHLSM_NS;
 FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), epsilon_xsph(0.5), cfl(0.2), variable_dt(1), dt_full(0.0), dtmin(0.0), dtmax(BIG),
     phase(0), irho(-1), irho_n(-1), iv_n(-1), idx(-1), fluid(nullptr), subcycle(0), solidbit(0), nsub(1), movebit(0),
-    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0}, move_t0(-1.0), ix0(-1), inormal(-1), normal_t(0.0)
+    motion{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.0, 0.0}, move_t0(-1.0), ix0(-1), inormal(-1), normal_t(0.0)
 {
   scalar_flag = 1;
   vector_flag = 1;
@@ -55,6 +55,7 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
   for (double &d : dts) d = 0.0;
 
   int iarg = 3;
+  bool rotate = false;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "xsph") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate xsph", error);
@@ -96,6 +97,7 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       double val[7];
       for (int k = 0; k < nval; k++) val[k] = utils::numeric(FLERR, arg[iarg + 2 + k], false, lmp);
       if (kw == "rotate") {
+        rotate = true;
         const double len = sqrt(val[3] * val[3] + val[4] * val[4] + val[5] * val[5]);
         if (len == 0.0) error->all(FLERR, iarg + 5, "Fix sphlsm/integrate rotate axis must not be zero");
         for (int k = 0; k < 3; k++) {
@@ -111,6 +113,12 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
         motion.wfreq = 2.0 * M_PI / val[3];
       }
       iarg += 2 + nval;
+    } else if (strcmp(arg[iarg], "spinup") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate spinup", error);
+      motion.spinup = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!positive_finite(motion.spinup))
+        error->all(FLERR, iarg + 1, "Fix sphlsm/integrate spinup must be a time > 0, got {}", motion.spinup);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "subcycle") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix sphlsm/integrate subcycle", error);
       subcycle = utils::logical(FLERR, arg[iarg + 1], false, lmp);
@@ -119,6 +127,8 @@ FixSPHLSMIntegrate::FixSPHLSMIntegrate(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, iarg, "Unknown fix sphlsm/integrate keyword {}", arg[iarg]);
   }
   if (dtmin > dtmax) error->all(FLERR, "Fix sphlsm/integrate dtmin {} is larger than dtmax {}", dtmin, dtmax);
+  if (motion.spinup > 0.0 && !rotate)
+    error->all(FLERR, "Fix sphlsm/integrate spinup ramps the rotation of keyword rotate: add rotate or drop spinup");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -656,9 +666,11 @@ void FixSPHLSMIntegrate::restart(char *buf)
 
 double FixSPHLSMIntegrate::normal_turn(double tnow)
 {
-  const double turn = motion.omega * (tnow - normal_t);
+  double theta1, theta0, w;
+  phys::rotation_angle(motion.omega, motion.spinup, tnow - move_t0, theta1, w);
+  phys::rotation_angle(motion.omega, motion.spinup, normal_t - move_t0, theta0, w);
   normal_t = tnow;
-  return turn;
+  return theta1 - theta0;
 }
 
 /* ----------------------------------------------------------------------

@@ -762,24 +762,39 @@ namespace phys {
   }
 
   /// Prescribed rotation of a boundary particle (a rotor): about the axis
-  /// through p with unit direction a at angular velocity omega (rad/s, right
-  /// hand), from its position r0 at the time origin to time t after it
-  /// (Rodrigues: r = c d + s (a x d) + (1 - c)(a . d) a, d = r0 - p,
-  /// c = cos(omega t), s = sin(omega t)); velocity omega a x (r - p).
-  template <class T> SPHLSM_INLINE void rotate_about(const T p[3], const T a[3], T omega, T t, const T r0[3],
+  /// through p with unit direction a, by the angle theta (right hand) from
+  /// its position r0 (Rodrigues: r = c d + s (a x d) + (1 - c)(a . d) a,
+  /// d = r0 - p, c = cos theta, s = sin theta), turning at the angular
+  /// velocity w: v = w a x (r - p).
+  template <class T> SPHLSM_INLINE void rotate_about(const T p[3], const T a[3], T theta, T w, const T r0[3],
                                                     T r[3], T v[3])
   {
     const T d[3] = {r0[0] - p[0], r0[1] - p[1], r0[2] - p[2]};
-    const T c = math::cos(omega * t), s = math::sin(omega * t), ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+    const T c = math::cos(theta), s = math::sin(theta), ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
     const T axd[3] = {a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]};
     T e[3];
     for (int k = 0; k < 3; k++) {
       e[k] = c * d[k] + s * axd[k] + (T(1) - c) * ad * a[k];
       r[k] = p[k] + e[k];
     }
-    v[0] = omega * (a[1] * e[2] - a[2] * e[1]);
-    v[1] = omega * (a[2] * e[0] - a[0] * e[2]);
-    v[2] = omega * (a[0] * e[1] - a[1] * e[0]);
+    v[0] = w * (a[1] * e[2] - a[2] * e[1]);
+    v[1] = w * (a[2] * e[0] - a[0] * e[2]);
+    v[2] = w * (a[0] * e[1] - a[1] * e[0]);
+  }
+
+  /// The angle theta and angular velocity w of a rotation at omega, t after
+  /// its origin: omega t; with a spin-up over ts > 0 (omega ramped linearly
+  /// from 0, so that a rotor does not start impulsively in water)
+  /// omega t^2 / (2 ts) and omega t / ts up to ts, omega (t - ts / 2) after.
+  template <class T> SPHLSM_INLINE void rotation_angle(T omega, T ts, T t, T &theta, T &w)
+  {
+    if (ts > T(0) && t < ts) {
+      theta = T(0.5) * omega * t * t / ts;
+      w = omega * t / ts;
+    } else {
+      theta = omega * (ts > T(0) ? t - T(0.5) * ts : t);
+      w = omega;
+    }
   }
 
   /// The vector n turned by the angle theta about the unit axis a (a wall's ghost-node vector on a rotor).
@@ -787,24 +802,28 @@ namespace phys {
   {
     const T zero[3] = {T(0), T(0), T(0)}, n0[3] = {T(n[0]), T(n[1]), T(n[2])};
     T r[3], w[3];
-    rotate_about(zero, a, T(1), theta, n0, r, w);
+    rotate_about(zero, a, theta, T(0), n0, r, w);
     for (int k = 0; k < 3; k++) n[k] = r[k];
   }
 
   /// A prescribed motion of boundary particles (fix sphlsm/integrate rotate,
   /// linear, wiggle): a rotation about the axis through p along the unit
-  /// vector a at omega, then a translation at vel and an oscillation of
-  /// amplitude amp at angular frequency wfreq (2 pi / period; 0: none).
+  /// vector a at omega (reached after a spin-up over spinup, 0: none), then
+  /// a translation at vel and an oscillation of amplitude amp at angular
+  /// frequency wfreq (2 pi / period; 0: none).
   template <class T> struct Motion {
-    T p[3], a[3], omega, vel[3], amp[3], wfreq;
+    T p[3], a[3], omega, vel[3], amp[3], wfreq, spinup;
   };
 
   /// Position r and velocity v, t after the origin, of the particle that
-  /// started at r0: r = p + R(omega t)(r0 - p) + vel t + amp sin(wfreq t),
-  /// v = omega a x (R(omega t)(r0 - p)) + vel + amp wfreq cos(wfreq t).
+  /// started at r0: r = p + R(theta(t))(r0 - p) + vel t + amp sin(wfreq t),
+  /// v = theta'(t) a x (R(theta(t))(r0 - p)) + vel + amp wfreq cos(wfreq t),
+  /// theta of rotation_angle.
   template <class T> SPHLSM_INLINE void prescribed_motion(const Motion<T> &m, T t, const T r0[3], T r[3], T v[3])
   {
-    rotate_about(m.p, m.a, m.omega, t, r0, r, v);
+    T theta, w;
+    rotation_angle(m.omega, m.spinup, t, theta, w);
+    rotate_about(m.p, m.a, theta, w, r0, r, v);
     const T s = math::sin(m.wfreq * t), c = math::cos(m.wfreq * t);
     for (int k = 0; k < 3; k++) {
       r[k] += m.vel[k] * t + m.amp[k] * s;
