@@ -33,7 +33,8 @@ size).
 --develop T: the rotor's own flow first.  The block spans the rotor disc
 (--margin past the tips, --wake past the rotor plane; with --quick the
 small block instead: the mechanism only), the current flows through it
-(--inout), and the rotor turns for T s with no whale in the water;
+(--inout), and the rotor turns for T s with no whale in the water (from
+rest: it reaches --rpm after --spinup s);
 velocity probes upstream, before the rotor plane and in the wake
 (develop.csv, develop.png) say when the flow has settled (from then on,
 over one revolution at least, the means over each blade passage stay
@@ -100,6 +101,8 @@ def arguments(argv=None):
     ap.add_argument("--wake", type=float, help="--develop: the block's reach past the rotor plane (m; default 4, "
                                                "--quick: its block's)")
     ap.add_argument("--margin", type=float, default=1.0, help="--develop: the block's reach past the rotor tips (m)")
+    ap.add_argument("--spinup", type=float, default=1.0,
+                    help="--develop: the rotor starts from rest and reaches --rpm after this long (s; at most --develop)")
     ap.add_argument("--damage", default="yes", choices=["yes", "no"],
                     help="connections break at their tissue's failure strain (potentials/minke_whale.tissues)")
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
@@ -142,7 +145,8 @@ def build(a, out):
         # (centred on the rotor axis) but with --quick (centred on the whale, as without --develop).
         shift = dp * round(a.release_x / dp)
         t_hit = (a.hit - shift) / (a.current + (a.timing_speed or a.speed))
-        phi = omega * (a.develop + t_hit)
+        spinup = min(a.spinup, a.develop)
+        phi = omega * (a.develop + t_hit - 0.5 * spinup)              # the angle turned by then, spin-up included
         wake = a.wake if a.wake is not None else a.geometry["ahead"] if a.quick else 4.0
         if not a.quick:
             half, zc0, r_out = turbine.RADIUS + a.margin, 0.0, turbine.RADIUS
@@ -206,7 +210,7 @@ def build(a, out):
         scene.write_data(out / "whale.data", box_lo, box_hi, xw, wtypes, 10, masses, bonds, kinds, 2,
                          title + ": the whale (include.release)")
         # LAMMPS stores a connection on its first atom (newton_bond on): make room for the most any has
-        extra = {"develop": a.develop, "whaledata": str(out / "whale.data"),
+        extra = {"develop": a.develop, "spinup": spinup, "whaledata": str(out / "whale.data"),
                  "extrabonds": int(np.bincount(bonds[:, 0]).max()),
                  **{f"{p}{c}": v for p, xyz in probes.items() for c, v in zip("xyz", xyz)}}
     else:
