@@ -393,3 +393,32 @@ def test_interface_extrapolate_restart(tmp_path):
              "comm_modify vel yes", "run 0"]
     res = harness.run("plain", again, atoms=["d_rho"]).check()
     assert res["d_rho"][0] != 1020.0 and res["d_rho"][0] == pytest.approx(first["d_rho"][0], rel=1e-14)
+
+
+def test_no_boundary_pairs_listed(mode):
+    """The pair style leaves boundary-boundary pairs out of the neighbour lists by itself (DBC needs none):
+    LAMMPS' neighbour count of the walled box (neigh half: each pair once, ghosts included) equals the pairs
+    within the list's cutoff, counted here over the periodic images (the box is shorter than two cutoffs,
+    so a pair can meet through more than one), less those of two boundary particles."""
+    import itertools
+    cmds = [c.replace("neigh full", "neigh half") for c in walled_box("half")]
+    cmds = [c for c in cmds if not c.startswith("run")] + ["run 0 post yes"]
+    cmds += [f"variable {a}{e} equal {a}{e}" for a in "xyz" for e in ("lo", "hi")]
+    res = harness.run(mode, cmds, atoms=["x", "type"],
+                      variables=[f"{a}{e}" for a in "xyz" for e in ("lo", "hi")]).check()
+    assert "boundary-boundary pairs left out of the neighbor lists (1 type pair)" in res.log
+    total = int(res.log.split("Total # of neighbors =")[1].split()[0])
+    cut = float(res.log.split("master list distance cutoff =")[1].split()[0])
+    lo = np.array([res.variables[a + "lo"] for a in "xyz"])
+    hi = np.array([res.variables[a + "hi"] for a in "xyz"])
+    x, wall = res["x"], res["type"] == 2
+    pairs = walls = 0
+    for s in itertools.product((-1, 0, 1), repeat=3):             # (i, image of j): each pair twice over
+        d = np.linalg.norm(x[:, None, :] - x[None, :, :] - np.array(s) * (hi - lo), axis=2)
+        near = d < cut
+        if s == (0, 0, 0):
+            np.fill_diagonal(near, False)
+        pairs += near.sum()
+        walls += (near & wall[:, None] & wall[None, :]).sum()
+    assert walls // 2 > 1000                                       # there were wall pairs to leave out
+    assert total == (pairs - walls) // 2

@@ -628,6 +628,7 @@ void PairSPHLSMFluid::init_checks()
   }
   props[0] = {};
   mdbc_checks();
+  exclude_boundary_pairs();
   // the XSPH sum only if a fix uses it (fix sphlsm/integrate xsph epsilon > 0)
   params.xsph = 0;
   for (const auto &ifix : modify->get_fix_list()) {
@@ -636,6 +637,45 @@ void PairSPHLSMFluid::init_checks()
     if (eps && *eps > 0.0) params.xsph = 1;
   }
   if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: {}\n", settings_line());
+}
+
+/* ----------------------------------------------------------------------
+   no neighbor list holds a pair of boundary particles: DBC and mDBC need
+   none (phys::sph_interacts), and the pair loop would find and skip each
+   (a dam break's walls are most of its particles).  LAMMPS' type
+   exclusions (neigh_modify exclude type), redone at every init so that
+   they follow the roles when pair_coeff changes them between runs; a
+   user's own exclusions stay as they are.
+------------------------------------------------------------------------- */
+
+void PairSPHLSMFluid::exclude_boundary_pairs()
+{
+  auto find = [&](int i, int j) {
+    for (int m = 0; m < neighbor->nex_type; m++)
+      if ((neighbor->ex1_type[m] == i && neighbor->ex2_type[m] == j) ||
+          (neighbor->ex1_type[m] == j && neighbor->ex2_type[m] == i))
+        return m;
+    return -1;
+  };
+  for (const auto &[i, j] : excluded) {
+    const int m = find(i, j);
+    if (m < 0) continue;    // neigh_modify exclude none cleared it
+    for (int k = m + 1; k < neighbor->nex_type; k++) {
+      neighbor->ex1_type[k - 1] = neighbor->ex1_type[k];
+      neighbor->ex2_type[k - 1] = neighbor->ex2_type[k];
+    }
+    neighbor->nex_type--;
+  }
+  excluded.clear();
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY && find(i, j) < 0) {
+        neighbor->modify_params(fmt::format("exclude type {} {}", i, j));
+        excluded.emplace_back(i, j);
+      }
+  if (!excluded.empty() && comm->me == 0)
+    utils::logmesg(lmp, "SPH-LSM: boundary-boundary pairs left out of the neighbor lists ({} type pair{})\n",
+                   excluded.size(), excluded.size() > 1 ? "s" : "");
 }
 
 /* ---------------------------------------------------------------------- */

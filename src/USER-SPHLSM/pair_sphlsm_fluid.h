@@ -17,6 +17,8 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 #include "sphlsm_physics.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 #include <type_traits>
 
 namespace LAMMPS_NS {
@@ -112,6 +114,8 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   void allocate();
   void init_checks();
   void mdbc_checks();
+  void exclude_boundary_pairs();
+  std::vector<std::pair<int, int>> excluded;    // the type exclusions this style added (exclude_boundary_pairs)
   std::string type_coeffs(int) const;
   std::string settings_line() const;
   virtual void grow_arrays(int);
