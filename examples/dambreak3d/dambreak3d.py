@@ -78,7 +78,6 @@ def commands(dp, probe_file, every, walls="dbc"):
         "create_atoms 2 region obstacle",
         f"mass * {RHO0 * dp ** 3}", "fix rho all property/atom d_rho ghost yes",
         f"variable rho0 atom {RHO0}*(1+{RHO0 * G}*({H}-z)*(z<{H})*(x>1.99)/{B})^(1/7)", "set group all d_rho v_rho0",
-        "reset_atoms id sort yes",
         f"pair_style sphlsm/fluid {h!r} viscosity artificial 0.01 delta 0.1 boundary {walls}",
         f"pair_coeff 1 1 {RHO0} {c0}", f"pair_coeff 2 2 {RHO0} {c0} boundary",
         "comm_modify vel yes", f"neighbor {0.1 * h} bin", "neigh_modify every 1 delay 0 check yes",
@@ -91,6 +90,8 @@ def commands(dp, probe_file, every, walls="dbc"):
     if walls == "mdbc":    # the walls' vectors (the box's: obstacle_normals, once the atoms exist)
         cmds += ["group walls type 2"] + fluid.box_normals("walls", [(0.0, 3.22), (0.0, 1.0), (0.0, None)])
         cmds += fluid.mdbc_neighbor_limits(3)
+    # the same IDs on any number of ranks, once the pair style sets the ghosts' reach (before it: a warning)
+    cmds += ["reset_atoms id sort yes"]
     return cmds, {"h": h, "c0": c0, "layers": layers}
 
 

@@ -65,7 +65,6 @@ def commands(n, precision="double", walls="dbc"):
         f"region plates block INF INF {0.5 * dp} {L - 0.5 * dp} INF INF side out units box",
         "create_atoms 2 region plates",
         f"mass * {RHO0 * dp * dp}", "fix rho all property/atom d_rho ghost yes", f"set group all d_rho {RHO0}",
-        "reset_atoms id sort yes",
         f"pair_style sphlsm/fluid {h!r} viscosity laminar {NU} precision {precision} boundary {walls}",
         f"pair_coeff 1 1 {RHO0} {c0}", f"pair_coeff 2 2 {RHO0} {c0} boundary",
         "comm_modify vel yes", f"neighbor {0.1 * h} bin", "group water type 1",
@@ -73,7 +72,8 @@ def commands(n, precision="double", walls="dbc"):
         "fix 2d all enforce2d", "thermo 500", "group plates type 2"]
     if walls == "mdbc":
         cmds += fluid.box_normals("plates", [None, (0.5 * dp, L - 0.5 * dp), None])
-    return cmds + ["run 0"], h
+    # the same IDs on any number of ranks, once the pair style sets the ghosts' reach (before it: a warning)
+    return cmds + ["reset_atoms id sort yes", "run 0"], h
 
 
 def run(n, tend=1.0, mode="plain", times=(0.05, 0.2), precision="double", walls="dbc"):

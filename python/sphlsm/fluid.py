@@ -31,11 +31,12 @@ def box(n, dp, dim=3, periodic=True, rho0=1000.0, c0=20.0, h=None, extra_types=0
         f"mass * {rho0 * dp ** dim}",
         "fix rho all property/atom d_rho ghost yes",
         f"set group all d_rho {rho0}",
-        "reset_atoms id sort yes",
         f"pair_style sphlsm/fluid {h!r} viscosity {viscosity} {pair_args}".rstrip(),
         f"pair_coeff * * {rho0} {c0}",
         "comm_modify vel yes",
         f"neighbor {0.1 * h} bin",
+        # the same IDs on any number of ranks; once the pair style sets the ghosts' reach (before it: a warning)
+        "reset_atoms id sort yes",
     ]
     return cmds
 
@@ -82,7 +83,6 @@ def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0,
         # fluid and boundary particles alike (as DualSPHysics does), rho0 above the water
         f"variable rho0 atom {rho0}*(1+{rho0 * g}*({depth}-{zaxis})*({zaxis}<{depth})*(x<{ww})/{B})^(1/{gamma})",
         "set group all d_rho v_rho0",
-        "reset_atoms id sort yes",
         f"pair_style sphlsm/fluid {h!r} viscosity {viscosity} {pair_args}{' boundary mdbc' if walls == 'mdbc' else ''}"
         .rstrip(),
         f"pair_coeff 1 1 {rho0} {c0}", f"pair_coeff 2 2 {rho0} {c0} boundary",
@@ -94,6 +94,7 @@ def tank(width, depth, height, dp, length=None, dim=3, layers=None, rho0=1000.0,
         cmds += mdbc_neighbor_limits(dim)
     elif walls != "dbc":
         raise ValueError(f"walls must be dbc or mdbc, got {walls!r}")
+    cmds += ["reset_atoms id sort yes"]    # once the pair style is set up (as in box())
     return cmds, {"h": h, "c0": c0, "layers": layers, "B": B}
 
 

@@ -43,10 +43,10 @@ def block(n=(4, 4, 4), L=0.01, newton="on", ntypes=1, types_by_x=None, materials
         cmds += ["fix rm all property/atom rmass ghost yes", f"set group all mass {rho * L ** dim}"]
     cmds += [f"mass * {rho * L ** dim}"]    # per-type masses too: data files need them
     cmds += [
-        "reset_atoms id sort yes",    # the same IDs on any number of ranks
         f"pair_style zero {1.5 * L}",
         "pair_coeff * *",
         f"neighbor {0.1 * L} bin",
+        "reset_atoms id sort yes",    # the same IDs on any number of ranks (after pair_style: ghosts' reach)
         "special_bonds lj/coul 0 1 1",
         f"bond_style {bond_style}",
         *(bond_coeffs or [f"bond_coeff 1 {L}", f"bond_coeff 2 {math.sqrt(2.0) * L!r}"]),
