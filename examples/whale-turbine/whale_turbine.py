@@ -48,7 +48,6 @@ import json
 import math
 import shlex
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -292,10 +291,7 @@ def develop(a, info, out, lmp):
 
     hist = [sample(lmp.get_thermo("time"))]
     if a.steps:        # cost only: a first chunk to settle the set-up, then the timed steps
-        checks.advance(a.chunk)
-        t0, s0 = time.perf_counter(), lmp.get_thermo("time")
-        ok = checks.advance(a.steps)
-        wall, sim = time.perf_counter() - t0, lmp.get_thermo("time") - s0
+        ok, wall, sim = checks.timed(a.steps, a.chunk)
         checks.take(lmp.get_thermo("time"))
         rows, steps = [sample(lmp.get_thermo("time"))], a.steps + a.chunk
         cost = wall / sim if ok and sim > 0 else float("nan")
@@ -365,10 +361,7 @@ def run(a, info, out, lmp):
 
     hist = [sample(lmp.get_thermo("time"))]
     if a.steps:        # cost only: a first chunk to settle the set-up, then the timed steps
-        checks.advance(a.chunk)
-        t0, s0 = time.perf_counter(), lmp.get_thermo("time")
-        ok = checks.advance(a.steps)
-        wall, sim = time.perf_counter() - t0, lmp.get_thermo("time") - s0
+        ok, wall, sim = checks.timed(a.steps, a.chunk)
         x, types, _ = checks.take(lmp.get_thermo("time"))
         check(x, types)
         rows, steps = [sample(lmp.get_thermo("time"))], a.steps + a.chunk

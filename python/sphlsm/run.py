@@ -121,6 +121,15 @@ class Checks:
             self.failure = str(e).strip()
             return False
 
+    def timed(self, steps, settle):
+        """Cost only: `settle` steps to settle the set-up, then `steps` timed ones.  Returns (whether to go
+        on, their wall time in s, the simulated time they took)."""
+        import time
+        self.advance(settle)
+        t0, s0 = time.perf_counter(), self.lmp.get_thermo("time")
+        ok = self.advance(steps)
+        return ok, time.perf_counter() - t0, self.lmp.get_thermo("time") - s0
+
     def drive(self, tend, chunk, every, sample, check=None):
         """Run to time tend in chunks of `chunk` steps: after each, append
         sample(t) to the history; every `every` time units (and at the end) take
