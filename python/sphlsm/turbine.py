@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+RADIUS = 9.0        # m: the rotor's tip radius (18 m across)
+
 
 def blade_direction(theta):
     """Unit vector along a blade at angle theta (a rotation about +x of the z axis)."""
@@ -60,9 +62,6 @@ def _hub(dp, hub_radius, hub_length, layers):
     nose = np.minimum(g[:, 0] + 0.5 * hub_length, 0.0)      # distance ahead of the cylinder
     depth = np.minimum(hub_radius - np.hypot(rho, nose), 0.5 * hub_length - g[:, 0])
     return g[(depth >= 0.0) & (depth < layers * dp)]
-
-
-RADIUS = 9.0        # m: the rotor's tip radius (18 m across)
 
 
 def rotor(dp, radius=RADIUS, hub_radius=1.0, hub_length=3.0, blades=3, phase=0.0, root_chord=1.6, tip_chord=0.6,
