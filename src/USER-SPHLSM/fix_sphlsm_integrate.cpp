@@ -403,7 +403,6 @@ void FixSPHLSMIntegrate::fast_forces()
 
 void FixSPHLSMIntegrate::update_nsub()
 {
-  if (subcycle && !(dts[DT_SOLID] > 0.0)) dts[DT_SOLID] = solid_limit();    // setup after a restart
   nsub = subcycle ? phys::lsm_substeps(dt_full, dts[DT_SOLID]) : 1;
   dts[NSUB] = nsub;
 }
