@@ -57,7 +57,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid, materials, scene, turbine, whale  # noqa: E402
-from sphlsm.run import Checks, gather, gather_ids, instance, metric, write_summary  # noqa: E402
+from sphlsm.run import Checks, gather, instance, metric, write_summary  # noqa: E402
 
 RHO0 = 1000.0
 TISSUES = ("skin", "blubber", "core")
@@ -120,6 +120,7 @@ def arguments(argv=None):
     a.dp = a.dp or size["dp"]
     a.mach = a.mach or size["mach"]
     a.tend = a.tend or size["tend"]
+    a.t_end = a.develop + a.tend                                      # --tend counts from the whale's release
     a.geometry = size
     return a
 
@@ -220,7 +221,7 @@ def build(a, out):
     variables = {"data": str(data), "tissues": str(ROOT / "potentials/minke_whale.tissues"), "dp": dp,
                  "c0": c0, "omega": omega, "U": a.current, "Vw": a.speed, "Drep": vmax ** 2, "ct": a.ct,
                  "visc": a.viscosity, "delta": a.delta, "Pamb": a.ambient,
-                 "sub": a.sub, "damage": int(a.damage == "yes"), "tend": a.develop + a.tend, "vmax": vmax,
+                 "sub": a.sub, "damage": int(a.damage == "yes"), "tend": a.t_end, "vmax": vmax,
                  "zcut": zc, "inout": int(a.inout), **inout, **extra, "here": str(HERE)}
     look = (np.array([-1.0, 0.0, zc]) - box_lo) / (box_hi - box_lo)           # the camera's centre, as fractions
     variables.update({"xc": look[0], "yc": look[1], "zc": look[2]})
@@ -231,7 +232,7 @@ def build(a, out):
             "tissue": tissue, "bonds": bonds, "r0": np.where(kinds == 1, dp, math.sqrt(2.0) * dp),
             # per tissue: the connections with an end in it
             "bond_tissue": [(tissue[bonds[:, 0]] == t) | (tissue[bonds[:, 1]] == t) for t in range(len(TISSUES))],
-            "t_hit": a.develop + t_hit if a.develop > 0 else t_hit, "phase": -phi, "snout0": shift,
+            "t_hit": a.develop + t_hit, "phase": -phi, "snout0": shift,
             "block": [lo.tolist(), hi.tolist()], "h": h}
     (out / "scene.json").write_text(json.dumps({k: v for k, v in info.items()
                                                 if k not in ("tissue", "bonds", "r0", "bond_tissue")}, indent=2))
@@ -263,10 +264,9 @@ def connections_on(lmp, info):
     return np.isin(np.minimum(tags[:, 0], tags[:, 1]) * n + np.maximum(tags[:, 0], tags[:, 1]), on)
 
 
-def parts(lmp, info):
-    """The rows of gather()'s arrays that hold the whale and the rotor (their atom IDs are consecutive; open
-    boundaries create and delete others)."""
-    ids = gather_ids(lmp)
+def parts(ids, info):
+    """The rows of gather()'s arrays (atom IDs `ids`, ascending) that hold the whale and the rotor (their IDs
+    are consecutive; open boundaries create and delete others)."""
     w, r = (int(np.searchsorted(ids, info[k] + 1)) for k in ("whale_id0", "rotor_id0"))
     return slice(w, w + info["nwhale"]), slice(r, r + info["nrotor"])
 
@@ -301,7 +301,7 @@ def develop(a, info, out, lmp):
     h = np.array(hist + rows)
     np.savetxt(out / "develop.csv", h, delimiter=",", comments="",
                header="t_s," + ",".join(f"{n}_m_s" for n in names) + ",Fx_rotor_N,Fy_rotor_N,Fz_rotor_N,Tx_rotor_Nm")
-    period = 2.0 * math.pi / (a.rpm * 2.0 * math.pi / 60.0) / 3.0    # one blade passage
+    period = 60.0 / a.rpm / 3.0                                       # one blade passage (s)
     return {"history": h, "checks": checks, "steps": steps, "wall_s": wall, "cost_s_per_s": cost,
             "period": period, **settled(h, period, a.current)}
 
@@ -324,7 +324,7 @@ def settled(h, period, U, tol=0.02):
 def release(a, info, lmp):
     """The whale comes into the developed flow: include.release reads it in (its IDs after every ID in
     use), include.whale sets it up; returns how many water particles made room for it."""
-    info["whale_id0"] = int(gather_ids(lmp).max())
+    info["whale_id0"] = int(gather(lmp, ids=True)[4].max())
     n = lmp.get_natoms()
     lmp.command(f"include {HERE / 'include.release'}")
     lmp.command(f"include {HERE / 'include.whale'}")
@@ -337,11 +337,10 @@ def run(a, info, out, lmp):
     checks = Checks(lmp, RHO0, inout="io" if a.inout else None, particle_mass=RHO0 * a.dp ** 3)
     kept = {"tissues": True}
     worst = []
-    tend = a.develop + a.tend
 
     def sample(t):
-        x, types, _, _ = gather(lmp)
-        w, r = parts(lmp, info)
+        x, types, _, _, ids = gather(lmp, ids=True)
+        w, r = parts(ids, info)
         gap = float(cKDTree(x[r]).query(x[w])[0].min())
         f = [lmp.extract_compute("frotor", 0, 1)[k] for k in range(3)]
         return [t] + [lmp.extract_variable(v) for v in ("xw", "yw", "zw", "vxw", "vyw", "vzw")] \
@@ -351,7 +350,7 @@ def run(a, info, out, lmp):
 
     def check(x, types):
         t = info["tissue"]
-        w, r = parts(lmp, info)
+        w, r = parts(checks.ids, info)                  # the IDs of the x and types Checks.take gathered
         kept["tissues"] &= bool(np.all((types[w] == 2 * t + 3) | (types[w] == 2 * t + 4)))
         # where the water deviates most from rho0 (the check just taken found it): how far from the rotor and the whale
         row = checks.rows[-1]
@@ -368,7 +367,7 @@ def run(a, info, out, lmp):
         result = {"cost_s_per_s": wall / sim if ok and sim > 0 else float("nan"), "timed_steps": a.steps,
                   "timed_wall_s": wall, "timed_sim_s": sim}
     else:
-        rows, steps, wall = checks.drive(tend, a.chunk, a.check, sample, check)
+        rows, steps, wall = checks.drive(a.t_end, a.chunk, a.check, sample, check)
         result = {"cost_s_per_s": wall / max(lmp.get_thermo("time") - a.develop, 1e-30)}
     # open boundaries: water particles that entered the block and that left it
     flow = [lmp.extract_fix("io", 0, 1, k) for k in (2, 3)] if a.inout else [0.0, 0.0]
@@ -517,8 +516,7 @@ def main(argv=None):
                metric("water_left", r["left"], None, None, None)]
     if not a.steps:
         # reached the end time (the last chunk may step past it): the error is the shortfall
-        t_end = a.develop + a.tend
-        metrics.append(metric("end_time", r["tend"], t_end, min(0.0, r["tend"] / t_end - 1), 1e-9))
+        metrics.append(metric("end_time", r["tend"], a.t_end, min(0.0, r["tend"] / a.t_end - 1), 1e-9))
     keep = {k: v for k, v in r.items() if k != "history"}
     keep.update({"size": a.size, "quick": a.quick, "speed": a.speed, "current": a.current, "rpm": a.rpm,
                  "mode": a.mode, "sub": a.sub, "damage": a.damage, "t_hit": info["t_hit"]})

@@ -41,9 +41,10 @@ def write_summary(out, case, runs, metrics, notes=""):
     return summary
 
 
-def gather(lmp):
-    """Positions, types, densities and masses (per atom, or per type) of all atoms, in atom-ID order (numpy).
-    The IDs need not be consecutive (open boundaries create and delete atoms)."""
+def gather(lmp, ids=False):
+    """Positions, types, densities and masses (per atom, or per type) of all atoms, in atom-ID order (numpy);
+    with ids, the IDs (ascending) too.  The IDs need not be consecutive (open boundaries create and delete
+    atoms)."""
     import numpy as np
     n = lmp.get_natoms()
 
@@ -51,20 +52,16 @@ def gather(lmp):
         a = np.ctypeslib.as_array(lmp.gather_concat(name, dtype, count))
         return a.reshape(n, count) if count > 1 else a.reshape(n)
 
-    order = np.argsort(concat("id", 0, 1), kind="stable")
+    tags = concat("id", 0, 1)
+    order = np.argsort(tags, kind="stable")
     types = concat("type", 0, 1)[order].copy()
     if lmp.extract_setting("rmass_flag"):
         m = concat("rmass", 1, 1)[order].copy()
     else:
         per_type = np.ctypeslib.as_array(lmp.extract_atom("mass"), shape=(lmp.extract_setting("ntypes") + 1,))
         m = per_type[types]
-    return concat("x", 1, 3)[order].copy(), types, concat("d_rho", 1, 1)[order].copy(), m
-
-
-def gather_ids(lmp):
-    """The atom IDs, ascending: the order of gather()'s rows."""
-    import numpy as np
-    return np.sort(np.ctypeslib.as_array(lmp.gather_concat("id", 0, 1)).reshape(lmp.get_natoms()))
+    out = concat("x", 1, 3)[order].copy(), types, concat("d_rho", 1, 1)[order].copy(), m
+    return (*out, tags[order].copy()) if ids else out
 
 
 class Checks:
@@ -83,6 +80,7 @@ class Checks:
         self.made0 = self.made()
         self.natoms = self.natoms0
         self.rows = []
+        self.ids = None        # the atom IDs of the last check (take)
         self.worst = {"rho_dev": 0.0, "t_rho_dev": 0.0, "mass_dev": 0.0}
 
     def made(self):
@@ -95,7 +93,7 @@ class Checks:
         """Check at time t; returns (x, types) for the caller's own checks and whether to go on.  The row
         also keeps where the fluid's density deviates most: that particle's index, position and rho/rho0 - 1."""
         import numpy as np
-        x, types, rho, m = gather(self.lmp)
+        x, types, rho, m, self.ids = gather(self.lmp, ids=True)    # ids: for a caller's check(x, types)
         net = self.made() - self.made0
         self.natoms = self.natoms0 + net
         mass0 = self.mass0 + (self.particle_mass * net if net else 0.0)
