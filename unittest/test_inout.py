@@ -54,7 +54,9 @@ def window(t_end):
             "compute dev all reduce max v_du v_dr", "fix hist all vector 2 c_dev[1] c_dev[2]",
             f"fix stop all halt 2 v_t >= {t_end!r} error continue", "run 1000000",
             *[f"variable c{k} equal f_io[{k}]" for k in range(1, 7)],
-            "variable du_max equal max(f_hist[1])", "variable dr_max equal max(f_hist[2])", "reset_atoms id sort yes"]
+            # their values now: reset_atoms re-initialises fix vector, which then holds one row
+            "variable du_max equal $(max(f_hist[1]))", "variable dr_max equal $(max(f_hist[2]))",
+            "reset_atoms id sort yes"]
 
 
 COUNTS = ["c1", "c2", "c3", "c4", "c5", "c6", "m1", "m2", "m3", "m4", "t", "n", "du_max", "dr_max"]
