@@ -402,23 +402,32 @@ def test_no_boundary_pairs_listed(mode):
     so a pair can meet through more than one), less those of two boundary particles."""
     import itertools
     cmds = [c.replace("neigh full", "neigh half") for c in walled_box("half")]
-    cmds = [c for c in cmds if not c.startswith("run")] + ["run 0 post yes"]
+    cmds = [c for c in cmds if not c.startswith("run")]
+    cmds += ["compute np all pair sphlsm/fluid", "thermo_style custom step c_np[1] c_np[2]", "run 0 post yes"]
     cmds += [f"variable {a}{e} equal {a}{e}" for a in "xyz" for e in ("lo", "hi")]
+    cmds += ["variable listed equal c_np[1]", "variable reached equal c_np[2]"]
     res = harness.run(mode, cmds, atoms=["x", "type"],
-                      variables=[f"{a}{e}" for a in "xyz" for e in ("lo", "hi")]).check()
+                      variables=[f"{a}{e}" for a in "xyz" for e in ("lo", "hi")] + ["listed", "reached"]).check()
     assert "boundary-boundary pairs left out of the neighbor lists (1 type pair)" in res.log
     total = int(res.log.split("Total # of neighbors =")[1].split()[0])
     cut = float(res.log.split("master list distance cutoff =")[1].split()[0])
     lo = np.array([res.variables[a + "lo"] for a in "xyz"])
     hi = np.array([res.variables[a + "hi"] for a in "xyz"])
     x, wall = res["x"], res["type"] == 2
-    pairs = walls = 0
+    h = float(res.log.split("SPH-LSM: pair_style sphlsm/fluid")[1].split()[0])
+    pairs = walls = reach = reach_walls = 0
     for s in itertools.product((-1, 0, 1), repeat=3):             # (i, image of j): each pair twice over
         d = np.linalg.norm(x[:, None, :] - x[None, :, :] - np.array(s) * (hi - lo), axis=2)
-        near = d < cut
+        near, inside = d < cut, d < 2 * h
         if s == (0, 0, 0):
             np.fill_diagonal(near, False)
+            np.fill_diagonal(inside, False)
         pairs += near.sum()
         walls += (near & wall[:, None] & wall[None, :]).sum()
+        reach += inside.sum()
+        reach_walls += (inside & wall[:, None] & wall[None, :]).sum()
     assert walls // 2 > 1000                                       # there were wall pairs to leave out
     assert total == (pairs - walls) // 2
+    # compute pair sphlsm/fluid: the list's entries, and of them the pairs within the support 2h
+    assert res.variables["listed"] == total
+    assert res.variables["reached"] == (reach - reach_walls) // 2 < total

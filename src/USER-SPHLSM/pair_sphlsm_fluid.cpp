@@ -62,7 +62,9 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
   mdbc = 0;
   inormal = -1;
   mdbc_reach = 0.0;
-  half_list = default_half_list();
+  half_list = DEFAULT_HALF_LIST;
+  nextra = 2;    // compute pair sphlsm/fluid: list entries and pairs in reach, last energy step (count_pairs)
+  pvector = new double[nextra]{0.0, 0.0};
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   comm_forward = 1;
   comm_reverse = 5;                 // drho, xsph, viscmax of ghosts (half list, newton_pair on)
@@ -77,6 +79,7 @@ PairSPHLSMFluid::PairSPHLSMFluid(LAMMPS *lmp) :
 PairSPHLSMFluid::~PairSPHLSMFluid()
 {
   if (copymode) return;
+  delete[] pvector;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -159,6 +162,11 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
     repack_role(phys::ROLE_SOLID);
   }
 
+  if (eflag_global) {    // what compute pair reads: this rank's list entries and pairs in reach
+    if (params.precision == PREC_DOUBLE) count_pairs<double>();
+    else count_pairs<float>();
+  }
+
   phys::sph_dispatch<phys::SPH_HOST_TERMS>(params, [&](auto variant) {
     using Var = decltype(variant);
     if (half_list) {
@@ -169,6 +177,29 @@ void PairSPHLSMFluid::compute(int eflag, int vflag)
       else compute_pairs<Var, 0, 0>();
     }
   });
+}
+
+/* ----------------------------------------------------------------------
+   pvector: this rank's neighbour-list entries and, of them, the pairs
+   within 2h (phys::sph_count_in_reach), rows of particles with SPH only
+------------------------------------------------------------------------- */
+
+template <class T> void PairSPHLSMFluid::count_pairs()
+{
+  const phys::sph_index_t<T> n = nmax;
+  const phys::SPHPackedView<T> packed_value = {packed_as<T>(), n};
+  const T cut2 = T(4.0 * params.h * params.h);
+  double listed = 0.0, reached = 0.0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
+    const int *const jlist = list->firstneigh[i];
+    const auto neighbour = [jlist](int jj) { return jlist[jj] & NEIGHMASK; };
+    listed += list->numneigh[i];
+    reached += phys::sph_count_in_reach(i, list->numneigh[i], neighbour, packed_value, cut2);
+  }
+  pvector[0] = listed;
+  pvector[1] = reached;
 }
 
 /* ----------------------------------------------------------------------
@@ -366,7 +397,7 @@ void PairSPHLSMFluid::settings(int narg, char **arg)
   params.rep_d = params.rep_r0sq = 0.0;
   extrapolate = 0;
   mdbc = 0;
-  half_list = default_half_list();
+  half_list = DEFAULT_HALF_LIST;
   gravity[0] = gravity[1] = gravity[2] = 0.0;
   int iarg = 1;
   while (iarg < narg) {

@@ -78,15 +78,8 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   int inormal;                   // boundary mdbc: index of d2_sphlsm_normal, the vectors to the ghost nodes
   double mdbc_reach;             // boundary mdbc: the longest such vector (init_style)
   int half_list;                 // pair_style ... neigh half (1) or full (0); the /kk form: half on a host space only
-  // neigh's default: full where the plugin is built with hardware gathers (AVX-512), else half (doc/benchmarks.md)
-  static int default_half_list()
-  {
-#ifdef SPHLSM_HW_GATHERS
-    return 0;
-#else
-    return 1;
-#endif
-  }
+  // neigh's default: half, measured faster on every CPU timed (AVX2 and AVX-512; doc/benchmarks.md)
+  static constexpr int DEFAULT_HALF_LIST = 1;
   double gravity[3];             // its gravity vector
   int irho;                      // index of d_rho
   class NeighList *full_list;    // interface extrapolate's and mDBC's full list (`list` itself with neigh full)
@@ -114,6 +107,7 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   void allocate();
   void init_checks();
   void mdbc_checks();
+  template <class T> void count_pairs();
   void exclude_boundary_pairs();
   std::vector<std::pair<int, int>> excluded;    // the type exclusions this style added (exclude_boundary_pairs)
   std::string type_coeffs(int) const;

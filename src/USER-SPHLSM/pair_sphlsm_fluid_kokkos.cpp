@@ -206,6 +206,12 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidExtrapolate>(0, full_list->inum), *this);
     repack_role_kk(phys::ROLE_SOLID);
   }
+  if (eflag_global) {    // what compute pair reads: this rank's list entries and pairs in reach
+    long listed = 0, reached = 0;
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidCount>(0, inum), *this, listed, reached);
+    pvector[0] = double(listed);
+    pvector[1] = double(reached);
+  }
   EV_FLOAT ev;
   if (half_kk) {
     // the blocks' sums: per block SPH_NACC values (and with the virial 6) for every atom, zeroed as they are added
@@ -390,6 +396,26 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
    particle i and all its neighbours (full list); the inner loop as the plain
    style's (compute_pairs): no branches, a SIMD loop on CPUs
 ------------------------------------------------------------------------- */
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidCount, const int &ii,
+                                                                        long &listed, long &reached) const
+{
+  if (d_packed_f.extent(0) > 0) count_row<float>(d_ilist(ii), listed, reached);
+  else count_row<double>(d_ilist(ii), listed, reached);
+}
+
+template <class DeviceType>
+template <class T>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::count_row(int i, long &listed, long &reached) const
+{
+  const auto neighbour = neighbour_row(d_neighbors, i);
+  const phys::sph_index_t<T> np = npacked;
+  const phys::SPHPackedView<T> packed_value = {packed_as<T>(), np};
+  if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) return;
+  listed += d_numneigh(i);
+  reached += phys::sph_count_in_reach(i, d_numneigh(i), neighbour, packed_value, T(4.0 * params.h * params.h));
+}
 
 template <class DeviceType>
 template <class Var, int EVFLAG>

@@ -28,6 +28,7 @@ struct TagSPHLSMFluidRepack {};
 template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
 template <class Var, int VIRIAL> struct TagSPHLSMFluidForceHalf {};
 struct TagSPHLSMFluidSumChunks {};
+struct TagSPHLSMFluidCount {};
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
 
@@ -83,6 +84,8 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   template <class Var, int VIRIAL>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidSumChunks, const int &, EV_FLOAT &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidCount, const int &, long &, long &) const;
+  template <class T> KOKKOS_INLINE_FUNCTION void count_row(int, long &, long &) const;
   void init_list(int, class NeighList *) override;
   double memory_usage() override;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidPackForward, const int &) const;

@@ -252,6 +252,21 @@ namespace phys {
     return m;
   }
 
+  /// How many of i's jnum neighbours neigh(jj) are within the support (rsq < cut2, as sph_in_reach
+  /// decides): the pairs of its row that interact (pair sphlsm/fluid's second extra value, both forms).
+  template <class Neigh, class Packed, class T>
+  SPHLSM_INLINE int sph_count_in_reach(int i, int jnum, const Neigh neigh, const Packed pk, T cut2)
+  {
+    const T xi = pk(i, PK_X), yi = pk(i, PK_X + 1), zi = pk(i, PK_X + 2);
+    int m = 0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = neigh(jj);
+      const T dx = xi - pk(j, PK_X), dy = yi - pk(j, PK_X + 1), dz = zi - pk(j, PK_X + 2);
+      m += (dx * dx + dy * dy + dz * dz < cut2) ? 1 : 0;
+    }
+    return m;
+  }
+
   /// The pair loop of pair sphlsm/fluid, both forms: particle i over its jnum
   /// neighbours j = neigh(jj), pk(j, k) their packed values (sph_pack,
   /// sph_packed_index).  Of a full list (scatter an SPHNoScatter): i's sums
