@@ -248,8 +248,8 @@ def run_point(name, point, mode):
     value = next((m["value"] for m in s["metrics"] if m["name"] == getattr(error, "metric", None)), None)
     value = value if value is not None and math.isfinite(value) else None    # NaN: it did not happen
     return {"label": point["label"], "h": point["h"], "option": point.get("option", False),
-            "error": error(s, point), "value": value, "wall_s": wall, "particles": s["particles"], "steps": s["steps"],
-            "particle_steps_per_s": s["particles"] * s["steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
+            "error": error(s, point), "value": value, "wall_s": wall, "particles": s["particles"], "steps": s["lammps_steps"],
+            "particle_steps_per_s": s["particles"] * s["lammps_steps"] / s["wall_s"] if s["wall_s"] > 0 else None,
             "peak_MiB": usage.ru_maxrss / 1024.0, **({"gates_failed": missed} if missed else {})}
 
 
@@ -342,7 +342,7 @@ def report(results, path, plots, notes=""):
         order = convergence_order(good)
         front = pareto(good)
         lines += [f"## {name} (`{script}`)", "", f"Error: {measure}.  Points: {sweep_of(res)}.", "",
-                  "| settings | error | wall (s) | particles | steps | particle-steps/s | peak MiB | front |",
+                  "| settings | error | wall (s) | particles | LAMMPS steps | particle-steps/s | peak MiB | front |",
                   "|---|---|---|---|---|---|---|---|"]
         for r in rows:
             if "failed" in r:

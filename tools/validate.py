@@ -2,7 +2,7 @@
 """tools/devenv validate [--list] [--quick] [CASE...]
 
 Runs the validation examples; each writes RESULTS/validate/CASE/summary.json
-({"case", "particles", "steps", "wall_s", "metrics": [{"name", "value",
+({"case", "particles", "full_steps", "lammps_steps", "t_end", "wall_s", "metrics": [{"name", "value",
 "reference", "error", "tolerance", "pass"}]}, error a signed fraction), then a
 table of all cases is printed.  A case registers by adding a line to CASES.
 """

@@ -28,7 +28,7 @@ def run_beam(tmp_path, mode, *args):
 def test_coarse_beam_cell_model(tmp_path, mode, need_kokkos_for):
     need_kokkos_for(mode)
     summary, runs = run_beam(tmp_path, mode, "--N", "4", "6", "--E", "1e7", "--model", "cell", "--protocol", "relax")
-    assert summary["case"] == "beam" and summary["steps"] > 0 and summary["wall_s"] > 0
+    assert summary["case"] == "beam" and summary["full_steps"] > 0 and summary["wall_s"] > 0
     errors = {}
     for m in summary["metrics"]:
         assert set(m) == {"name", "value", "reference", "error", "tolerance", "pass"}

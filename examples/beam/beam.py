@@ -217,7 +217,9 @@ def main(argv=None):
     for m in metrics:
         if m["name"].startswith(("E_eff", "nu_eff")):
             print(f"{m['name']}: {m['value']:.6g} (requested {m['reference']:.6g}, {100 * m['error']:+.2f} %)")
-    summary = {"case": "beam", "particles": max(r["particles"] for r in runs), "steps": sum(r["steps"] for r in runs),
+    steps = sum(r["steps"] for r in runs)    # fix nve: one LAMMPS step per time step
+    summary = {"case": "beam", "particles": max(r["particles"] for r in runs), "full_steps": steps,
+               "lammps_steps": steps, "t_end": max((r["history"][-1][0] for r in runs if r["history"]), default=None),
                "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics,
                "notes": "Timoshenko with kappa = 5/6; protocols: see examples/beam/beam.py",
                "failures": [f"{r['model']} E={r['E']:.0e} N={r['N']}: {r['failure']}" for r in runs if r["failure"]]}

@@ -130,7 +130,7 @@ def main(argv=None):
               f"last {a.average} s), buoyancy {r['y_ref']:.4f} m, error {err:+.2f} dp; max |rho/rho0-1| "
               f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.1f} s), fluid inside {r['worst']['fluid_inside']}, "
               f"stable {r['stable']}{' (' + r['failure'].splitlines()[0] + ')' if r['failure'] else ''}, "
-              f"{r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s to t = {r['tend']:.2f} s")
+              f"{r['particles']} particles, {r['steps'] // 2} full steps, {r['wall_s']:.0f} s to t = {r['tend']:.2f} s")
     summary = write_summary(out, f"boxdrop{a.dim}d", runs, metrics,
                             "height error in particle spacings dp (tolerance 1 dp); steps are LAMMPS half steps; "
                             "history rows: t, y_cm, vy_cm, n_LSM, n_SPH-LSM, sub-steps, kinetic + gravitational energy; "

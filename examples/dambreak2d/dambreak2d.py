@@ -117,11 +117,11 @@ def main(argv=None):
             lr = r.pop("long")
             metrics.extend(lr["checks"].metrics(f"_n{n}", rho_tol=0.05))
             metrics.append(metric(f"energy_gain_n{n}", lr["energy_gain"], 0.0, lr["energy_gain"], 0.01))
-            print(f"n = {n}: long run to t = {lr['tend']:.2f} s, {lr['steps']} steps, {lr['wall_s']:.0f} s: "
+            print(f"n = {n}: long run to t = {lr['tend']:.2f} s, {lr['steps'] // 2} full steps, {lr['wall_s']:.0f} s: "
                   f"stable {lr['checks'].stable}, max |rho/rho0-1| {100 * lr['checks'].worst['rho_dev']:.2f} %, "
                   f"energy gain {100 * lr['energy_gain']:+.3f} %, dissipated {100 * lr['dissipated']:.1f} % of what "
                   f"the collapse releases{' (' + lr['failure'].splitlines()[0] + ')' if lr['failure'] else ''}")
-        print(f"n = {n} across (dp = {r['dp']:.4g} m, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s):")
+        print(f"n = {n} across (dp = {r['dp']:.4g} m, {r['particles']} particles, {r['steps'] // 2} full steps, {r['wall_s']:.1f} s):")
         for row in r["rows"]:
             print(f"  T = {row['T']:.2f}  Z = {row['Z']:.3f}  Martin & Moyce {row['Z_ref']:.2f}  {100 * row['error']:+.1f} %")
     summary = write_summary(a.out, "dambreak2d", runs, metrics,

@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
-from sphlsm.run import instance, metric, write_summary  # noqa: E402
+from sphlsm.run import instance, metric, steps_to, write_summary  # noqa: E402
 
 G, RHO0, H = 9.81, 1000.0, 0.55
 PRESSURE = [(0.8245, 0.5, z) for z in (0.021, 0.061, 0.101, 0.141)] + [(x, 0.5, 0.161) for x in (0.8035, 0.7635, 0.7235, 0.6835)]
@@ -119,12 +119,13 @@ def main(argv=None):
     me = lmp.extract_setting("world_rank")
     t0, steps, rmax, rmin = time.perf_counter(), 0, RHO0, RHO0
     while lmp.get_thermo("time") < a.tend:
-        lmp.command(f"run 200 pre {'no' if steps else 'yes'} post no")
-        steps += 200
+        n = steps_to(lmp, a.tend, 200)
+        lmp.command(f"run {n} pre {'no' if steps else 'yes'} post no")
+        steps += n
         rmax = max(rmax, lmp.extract_compute("rmax", 0, 0))
         rmin = min(rmin, lmp.extract_compute("rmin", 0, 0))
     wall = time.perf_counter() - t0
-    natoms = lmp.get_natoms()
+    natoms, t_reached = lmp.get_natoms(), lmp.get_thermo("time")
     lib = lmp.lib
     lmp.close()
     if me == 0:
@@ -191,9 +192,9 @@ def report(a, out, natoms, steps, wall, rmin, rmax, info):
     w_rise = first_rise(t, w1)
     p1_text += (f"; the wall sensor W1 there above 1 kPa first at "
                 f"{'never' if w_rise is None else f'{w_rise:.3f} s'}, its largest {np.nanmax(w1):.0f} Pa")
-    write_summary(out, "dambreak3d", [{"particles": natoms, "steps": steps, "wall_s": wall}], metrics,
+    write_summary(out, "dambreak3d", [{"particles": natoms, "steps": steps, "wall_s": wall, "tend": t_reached}], metrics,
                   f"dp = {a.dp} m, h = {info['h']:.4g} m, c0 = {info['c0']:.3g} m/s, {info['layers']} boundary "
-                  f"layers, walls {a.walls}; {p1_text}; probe series in probes.txt; steps are LAMMPS half steps; "
+                  f"layers, walls {a.walls}; {p1_text}; probe series in probes.txt; "
                   "*_vs_experiment against experiment_kleefsman2005.json; W1: wall sensor (boundary particles) at P1")
     print(f"dp {a.dp}: {natoms} particles, {steps} steps, {wall:.0f} s; density within [{rmin:.1f}, {rmax:.1f}] "
           f"({100 * dev:.1f} %); {p1_text}")

@@ -120,7 +120,7 @@ def main(argv=None):
     print(f"free end: ux max {1e3 * r['ux_max']:.1f} mm at t = {r['t_ux_max']:.3f} s, uy max {1e3 * r['uy_max']:.1f} mm "
           f"at t = {r['t_uy_max']:.3f} s; {r['nsub_median']:.0f} sub-steps; max |rho/rho0-1| "
           f"{100 * r['worst']['rho_dev']:.2f} % (t = {r['worst']['t_rho_dev']:.2f} s), stable {r['stable']} to "
-          f"t = {r['tend']:.3f} s, {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.0f} s")
+          f"t = {r['tend']:.3f} s, {r['particles']} particles, {r['steps'] // 2} full steps, {r['wall_s']:.0f} s")
     summary = write_summary(out, "gate2d", [r], metrics,
                             "displacements of the free end in m; ux_t* against Antoci et al. 2007, Fig. 6 "
                             "(experiment_antoci2007.csv); steps are LAMMPS half steps; history rows: t, ux, uy, "

@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 
 from sphlsm import fluid  # noqa: E402
-from sphlsm.run import instance, metric, write_summary  # noqa: E402
+from sphlsm.run import instance, metric, steps_to, write_summary  # noqa: E402
 
 DEPTH, WIDTH, HEIGHT, G, RHO0 = 0.55, 1.0, 0.7, 9.81, 1000.0
 
@@ -67,15 +67,16 @@ def run(dp, dim=3, tend=2.0, mode="plain", walls="dbc", ddt="molteni"):
     t0 = time.perf_counter()
     steps, profiles = 0, []
     while lmp.get_thermo("time") < tend:
-        lmp.command(f"run 100 pre {'no' if steps else 'yes'} post no")
-        steps += 100
+        n = steps_to(lmp, tend, 100)
+        lmp.command(f"run {n} pre {'no' if steps else 'yes'} post no")
+        steps += n
         if lmp.get_thermo("time") >= 0.75 * tend:
             profiles.append(sample())
     wall = time.perf_counter() - t0
     x, _ = fluid_only()
     drift = (x[top, zc].mean() - surface0) / dp
     gap = (x[bottom, zc].mean() - 0.5 * dp) / dp
-    natoms = lmp.get_natoms()
+    natoms, t_reached = lmp.get_natoms(), lmp.get_thermo("time")
     lmp.close()
 
     B = info["c0"] ** 2 * RHO0 / 7.0
@@ -95,7 +96,7 @@ def run(dp, dim=3, tend=2.0, mode="plain", walls="dbc", ddt="molteni"):
     return {"dp": dp, "dim": dim, "walls": walls, "ddt": ddt, "pressure_l2": float(np.mean(errs)), "surface_drift_dp": float(drift),
             "floor_layer_pressure_err": float(np.mean(floor_err)), "floor_gap_dp": float(gap),
             "wall_pressure_err": float(np.mean(wall_err)),
-            "particles": natoms, "steps": steps, "wall_s": wall, "h": h, "c0": info["c0"]}
+            "particles": natoms, "steps": steps, "wall_s": wall, "tend": t_reached, "h": h, "c0": info["c0"]}
 
 
 def main(argv=None):
@@ -118,7 +119,7 @@ def main(argv=None):
         for name in ("floor_layer_pressure_err", "wall_pressure_err", "floor_gap_dp"):    # reported, not gated
             metrics.append(metric(f"{name}_{tag}", r[name], 0.0, r[name], None))
         print(f"dp {dp:g} ({a.dim}-D, h {r['h']:.4g}, c0 {r['c0']:.3g}): pressure L2 error {100 * r['pressure_l2']:.2f} %, "
-              f"surface drift {r['surface_drift_dp']:+.3f} dp, {r['particles']} particles, {r['steps']} steps, "
+              f"surface drift {r['surface_drift_dp']:+.3f} dp, {r['particles']} particles, {r['steps'] // 2} full steps, "
               f"{r['wall_s']:.1f} s; {a.walls}, {a.ddt}: lowest layer's pressure {100 * r['floor_layer_pressure_err']:+.2f} %, "
               f"{r['floor_gap_dp']:+.3f} dp off the floor, wall's first layer {100 * r['wall_pressure_err']:+.2f} %",
               flush=True)

@@ -87,7 +87,7 @@ def main(argv=None):
           f"({100 * e_timo:+.1f} %); dt {r['dt_median']:.3g} s, dt_LSM {r['dt_lsm_median']:.3g} s, "
           f"{r['nsub_median']:.0f} sub-steps; max |rho/rho0-1| {100 * r['worst']['rho_dev']:.2f} %, fluid below "
           f"{r['worst']['fluid_below']}, stable {r['stable']}, {r['particles']} particles, "
-          f"{r['steps']} steps, {r['wall_s']:.0f} s")
+          f"{r['steps'] // 2} full steps, {r['wall_s']:.0f} s")
     summary = write_summary(out, "plate2d", [r], metrics,
                             "deflection errors are fractions of the reference; steps are LAMMPS half steps; "
                             "history rows: t, w_mid, dt, dt_LSM, sub-steps, n_SPH-LSM")

@@ -97,8 +97,9 @@ def run(n, tend=1.0, mode="plain", times=(0.05, 0.2), precision="double", walls=
         ua = series(x[w, 1], t)
         errors[tc] = float(np.sqrt(np.mean((v[w, 0] - ua) ** 2) / np.mean(ua ** 2)))
     wall = time.perf_counter() - t0
+    t_reached = lmp.get_thermo("time")
     lmp.close()
-    return {"n": n, "errors": errors, "steps": steps, "wall_s": wall, "particles": natoms, "h": h}
+    return {"n": n, "errors": errors, "steps": steps, "wall_s": wall, "tend": t_reached, "particles": natoms, "h": h}
 
 
 def main(argv=None):
@@ -119,7 +120,7 @@ def main(argv=None):
             tol = 0.03 if n >= 80 else 0.10
             metrics.append(metric(f"velocity_l2_n{n}_t{t:g}", e, 0.0, e, tol))
         print(f"n = {n:3d} across: " + ", ".join(f"L2 {100 * e:.2f} % at t = {t:g} s" for t, e in r["errors"].items())
-              + f"; {r['particles']} particles, {r['steps']} steps, {r['wall_s']:.1f} s", flush=True)
+              + f"; {r['particles']} particles, {r['steps'] // 2} full steps, {r['wall_s']:.1f} s", flush=True)
     return write_summary(a.out, "poiseuille", runs, metrics,
                          "tolerance 3 % at n >= 80 across, 10 % coarser; steps are LAMMPS half steps")
 

@@ -59,7 +59,7 @@ def main(argv=None):
                metric("force_error_median", err_median, 0.0, err_median, None),
                metric("largest_force_N", float(norm.max()), None, None, None),
                metric("time_ratio_to_double", wall / wall_ref, 1.0, None, None)]
-    write_summary(a.out, "precision", [{"particles": n, "steps": a.steps, "wall_s": wall}], metrics,
+    write_summary(a.out, "precision", [{"particles": n, "steps": a.steps, "wall_s": wall}], metrics, per_step=1,
                       notes=f"{a.model} model, {a.N}^3 lattice, L = 1 mm, E = 0.8 GPa, {a.precision} vs double")
     print(f"{a.precision} ({a.model}, {n} atoms, largest force {norm.max():.3g} N): max error {err_max:.2e}, "
           f"median {err_median:.2e}; {a.steps} steps {wall:.3f} s ({wall / wall_ref:.2f} x double)")

@@ -484,7 +484,7 @@ def main(argv=None):
                        metric("develop_last_change_m_s", d["last_change"], None, None, None)]
         runs.append({"particles": c.natoms, "steps": d["steps"], "wall_s": d["wall_s"], "stage": "develop",
                      "period_s": d["period"], "passage_means_m_s": d["means"]})
-        print(f"develop: {c.natoms} particles, {d['steps']} steps to t = {lmp.get_thermo('time'):.3f} s in "
+        print(f"develop: {c.natoms} particles, {d['steps'] // 2} full steps to t = {lmp.get_thermo('time'):.3f} s in "
               f"{d['wall_s']:.0f} s ({d['cost_s_per_s']:.0f} s per simulated s); stable {c.stable}, water density "
               f"within {100 * c.worst['rho_dev']:.2f} %; settled at {d['t_settled']} s (passages of "
               f"{d['period']:.3f} s; last change {d['last_change']} m/s)")
@@ -525,7 +525,7 @@ def main(argv=None):
                   "simulated s; strains are |r|/r0 - 1 of the connections; damaged volume = sum of damage x particle "
                   "volume; contact = the closest whale-rotor "
                   "distance below 1.5 dp")
-    print(f"{r['particles']} particles, {r['steps']} steps to t = {r['tend']:.3f} s in {r['wall_s']:.0f} s "
+    print(f"{r['particles']} particles, {r['steps'] // 2} full steps to t = {r['tend']:.3f} s in {r['wall_s']:.0f} s "
           f"({r['cost_s_per_s']:.0f} s per simulated s, {r['nsub_median']:.0f} sub-steps); stable {r['stable']}, "
           f"water density within {100 * r['worst']['rho_dev']:.2f} %, tissues kept {r['tissues_kept']}; contact "
           f"{r['contact']} (t = {r['t_contact']}), peak strain " +

@@ -1,7 +1,8 @@
 """What the example drivers share: a LAMMPS instance in a harness mode, and
-the validation summary ({"case", "particles", "steps", "wall_s", "metrics"})."""
+the validation summary ({"case", "particles", "full_steps", "lammps_steps", "t_end", "wall_s", "metrics"})."""
 
 import json
+import math
 import os
 from pathlib import Path
 
@@ -31,14 +32,28 @@ def metric(name, value, reference, error, tolerance):
     return {"name": name, "value": value, "reference": reference, "error": error, "tolerance": tolerance, "pass": ok}
 
 
-def write_summary(out, case, runs, metrics, notes=""):
-    """Write out/summary.json for `runs` (dicts with particles, steps, wall_s)."""
-    summary = {"case": case, "particles": max(r["particles"] for r in runs), "steps": sum(r["steps"] for r in runs),
+def write_summary(out, case, runs, metrics, notes="", per_step=2):
+    """Write out/summary.json for `runs` (dicts with particles, steps: LAMMPS steps, wall_s, and the simulated
+    time reached as tend where known): full_steps counts whole time steps, `per_step` LAMMPS steps each (2:
+    fix sphlsm/integrate's symplectic steps; 1: fix nve), t_end the latest simulated time of the runs (None
+    where none said)."""
+    steps = sum(r["steps"] for r in runs)
+    ends = [r["tend"] for r in runs if r.get("tend") is not None]
+    summary = {"case": case, "particles": max(r["particles"] for r in runs), "full_steps": steps // per_step,
+               "lammps_steps": steps, "t_end": max(ends) if ends else None,
                "wall_s": sum(r["wall_s"] for r in runs), "metrics": metrics, "notes": notes}
     if out:
         Path(out).mkdir(parents=True, exist_ok=True)
         (Path(out) / "summary.json").write_text(json.dumps(summary, indent=2, default=lambda o: o.item()))
     return summary
+
+
+def steps_to(lmp, t_stop, chunk):
+    """LAMMPS steps for the next run towards simulated time t_stop: `chunk`, or fewer to end at the first
+    full step at or past t_stop at the present time step (whole symplectic steps of 2 LAMMPS steps of
+    update->dt; a time step that shrinks on the way leaves a short run more)."""
+    left = (t_stop - lmp.get_thermo("time")) / lmp.extract_global("dt")
+    return max(2, min(chunk, 2 * math.ceil(left / 2 - 1e-9)))
 
 
 def gather(lmp, ids=False):
@@ -132,14 +147,16 @@ class Checks:
         """Run to time tend in chunks of `chunk` steps: after each, append
         sample(t) to the history; every `every` time units (and at the end) take
         the checks, and call check(x, types) for the caller's own.  Stops early
-        when a check or LAMMPS fails.  Returns (history rows, steps, wall s)."""
+        when a check or LAMMPS fails; the last chunk ends at the first full step past tend (steps_to).
+        Returns (history rows, LAMMPS steps, wall s)."""
         import time
         hist, steps, next_check = [], 0, self.lmp.get_thermo("time") + every
         t0 = time.perf_counter()
         while self.lmp.get_thermo("time") < tend:
-            if not self.advance(chunk):
+            n = steps_to(self.lmp, tend, chunk)
+            if not self.advance(n):
                 break
-            steps += chunk
+            steps += n
             t = self.lmp.get_thermo("time")
             hist.append(sample(t))
             if t >= next_check or t >= tend:
