@@ -2,7 +2,8 @@
 """3-D dam break with an obstacle: SPHERIC benchmark test 2 (Kleefsman et al.
 2005, J. Comput. Phys. 206: 363-393).
 
-    python3 dambreak3d.py [--dp 0.04] [--tend 2] [--walls dbc|mdbc] [--mode plain|kk] [--out DIR] [--plots]
+    python3 dambreak3d.py [--dp 0.04] [--tend 2] [--walls dbc|mdbc] [--mode plain|kk] [--balance none|start|fix]
+                          [--out DIR] [--plots]
 
 Tank 3.22 x 1.0 x 1.0 m; water 1.228 m long (x from 1.992 to 3.22 m), 1.0 m
 wide, 0.55 m deep; a box 0.161 x 0.403 x 0.161 m on the floor, x from 0.6635
@@ -101,6 +102,9 @@ def main(argv=None):
     ap.add_argument("--tend", type=float, default=2.0)
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--walls", default="dbc", choices=["dbc", "mdbc"])
+    ap.add_argument("--balance", default="none", choices=["none", "start", "fix"],
+                    help="MPI ranks' load balance: none; start: once after the set-up (balance shift x, "
+                         "weighted by neighbour counts); fix: also every 400 steps where the imbalance passes 1.05")
     ap.add_argument("--out", default=".")
     ap.add_argument("--plots", action="store_true")
     ap.add_argument("--replot", action="store_true", help="only plot OUT/probes.txt of an earlier run")
@@ -116,6 +120,10 @@ def main(argv=None):
     if a.walls == "mdbc":
         fluid.set_normals(lmp, obstacle_normals)
     lmp.command("run 0")
+    if a.balance != "none":    # the water starts on one side: weigh the ranks' shares by their pairs
+        lmp.command("balance 1.0 shift x 20 1.02 weight neigh 1.0")
+    if a.balance == "fix":
+        lmp.command("fix balance all balance 400 1.05 shift x 10 1.02 weight neigh 1.0")
     me = lmp.extract_setting("world_rank")
     t0, steps, rmax, rmin = time.perf_counter(), 0, RHO0, RHO0
     while lmp.get_thermo("time") < a.tend:
@@ -129,7 +137,7 @@ def main(argv=None):
     lib = lmp.lib
     lmp.close()
     if me == 0:
-        report(a, out, natoms, steps, wall, rmin, rmax, info)
+        report(a, out, natoms, steps, wall, t_reached, rmin, rmax, info)
     lib.lammps_mpi_finalize()    # every rank, after rank 0 has written: mpirun must not cut rank 0 short
 
 
@@ -169,7 +177,7 @@ def against_experiment(data):
     return out
 
 
-def report(a, out, natoms, steps, wall, rmin, rmax, info):
+def report(a, out, natoms, steps, wall, t_reached, rmin, rmax, info):
     data = np.loadtxt(out / "probes.txt")
     t, p1 = data[:, 0], data[:, 1]
     k1 = data[:, 1 + NP + len(HEIGHTS)]    # P1's kernel sum; p1 is NaN where it is below the threshold
