@@ -20,6 +20,8 @@ BENCHES = {
                        "bench/lsm_throughput.py"),
     "fluid": ("WCSPH pairs/s and particle-steps/s vs pair_style sph/taitwater; cost of each term; scaling",
               "bench/fluid.py"),
+    "case": ("SPHERIC test 2 (dam break) to a fixed time, shipped defaults: plain 2 ranks, kk 2 threads; "
+             "list counts; the fluid block vs sph/taitwater", "bench/case.py"),
     "coupling": ("cost of the SPH-LSM coupling (reassignment, SPH-LSM terms) as a fraction of a box-drop step",
                  "bench/coupling.py"),
 }

@@ -91,3 +91,19 @@ def test_coupling_bench_quick(tmp_path):
         # (-0.74 once, with another build on the second core), so their value is the bench's output, not a test
         for k in ("reassignment_fraction", "sphlsm_terms_fraction", "extrapolation_fraction"):
             assert math.isfinite(d[k]), (k, d[k])
+
+
+def test_case_bench_quick(tmp_path):
+    """The case benchmark's quick run: every metric, the dam break reached its end time, and both forms walked
+    the same lists (each pair once on 2 ranks with newton on as on one: the same entries, the same in reach)."""
+    proc = run(ROOT / "bench/case.py", "--quick", "--out", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    b = json.loads((tmp_path / "bench.json").read_text())
+    m = {x["name"]: x for x in b["metrics"]}
+    assert {"wall_s_per_sim_s_kk_2threads", "us_per_particle_step_kk_2threads", "pairs_listed_per_eval",
+            "pairs_in_reach_per_eval", "block_pairs_per_s_plain_2ranks"} <= set(m)
+    assert b["particles"] > 0 and b["full_steps"] > 0
+    assert m["pairs_listed_per_eval"]["plain"] == m["pairs_listed_per_eval"]["kk"]
+    assert m["pairs_in_reach_per_eval"]["plain"] == m["pairs_in_reach_per_eval"]["kk"]
+    assert 0 < m["pairs_in_reach_per_eval"]["plain"] < m["pairs_listed_per_eval"]["plain"]
+    assert all(x["ours"] > 0 and x["peer"] > 0 for x in b["metrics"])
