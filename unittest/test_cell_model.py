@@ -201,3 +201,57 @@ def test_restart_and_data_file_keep_cells(tmp_path):
     r3 = harness.run("plain", head + tail, atoms=["f"], variables=["eb"])
     r3.check()
     assert np.abs(r3["f"] - r1["f"]).max() <= 1e-10 * np.abs(r1["f"]).max()
+
+
+def cell_by_cell(res, dim, consts):
+    """Bond forces and energy of the cell model evaluated cell by cell (doc/bond_sphlsm_spring.rst, "The cell
+    model"): consts[t] = (k_axial, k_diag, k_vol, b_axial, b_diag) of type t, mixed per cell as the mean of its
+    corners'; the reference for the plain form, which evaluates each connection once."""
+    nc = 1 << dim
+    index = {int(t): k for k, t in enumerate(res["id"])}
+    x, v, types = res["x"], res["v"], res["type"].astype(int)
+    f = np.zeros_like(x)
+    energy = 0.0
+    for k, row in enumerate(res["i2_sphlsm_cell"]):
+        if row[0] <= 0:
+            continue
+        corners = [k] + [index[int(t)] for t in row[: nc - 1]]
+        ka, kd, kv, ba, bd = np.mean([consts[types[c]] for c in corners], axis=0)
+        share = 2 ** (dim - 1)
+        theta = sum(np.linalg.norm(x[corners[a]] - x[corners[b]]) - L
+                    for a in range(nc) for b in range(a + 1, nc) if bin(a ^ b).count("1") == 1) / (share * L)
+        energy += 0.5 * kv * L ** dim * theta ** 2
+        fvol = kv * L ** dim * theta / (share * L)
+        for a in range(nc):
+            for b in range(a + 1, nc):
+                kind = bin(a ^ b).count("1")
+                if kind > 2:
+                    continue
+                d = x[corners[a]] - x[corners[b]]
+                r = np.linalg.norm(d)
+                n = d / r
+                kk, bb = (ka, ba) if kind == 1 else (kd, bd)
+                dl = r - L * math.sqrt(kind)
+                vn = np.dot(v[corners[a]] - v[corners[b]], n)
+                fa = -(kk * dl + bb * vn + (fvol if kind == 1 else 0.0)) * n
+                f[corners[a]] += fa
+                f[corners[b]] -= fa
+                energy += 0.5 * kk * dl * dl
+    return f, energy
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_connections_once_equal_cells(mode, dim):
+    """Each connection evaluated once, with its cells' shares summed, gives the forces and the energy of the
+    cells evaluated one by one (two materials, damping, a deformed and moving block; 1e-11 relative)."""
+    cols = {"ka": 9, "kd": 10, "kv": 11, "ba": 12, "bd": 13}
+    names = [f"m{t}{c}" for t in (1, 2) for c in cols]
+    cmds = cell_block(n=(5, 4, 3), dim=dim) + [f"variable m{t}{c} equal f_solid[{t}][{j}]"
+                                               for t in (1, 2) for c, j in cols.items()] + ["run 0"]
+    res = harness.run(mode, cmds, atoms=["id", "f", "x", "v", "type", ("i2_sphlsm_cell", (1 << dim) - 1)],
+                      variables=["eb"] + names).check()
+    consts = {t: [res.variables[f"m{t}{c}"] for c in cols] for t in (1, 2)}
+    assert consts[2][2] > 0 and consts[1][3] > 0    # a volumetric term and damping are in play
+    f, energy = cell_by_cell(res, dim, consts)
+    assert np.abs(res["f"] - f).max() <= 1e-11 * np.abs(f).max()
+    assert res.variables["eb"] == pytest.approx(energy, rel=1e-11)

@@ -62,7 +62,7 @@ static inline void add_force(double **f, phys::Sum3<T, COMPENSATED> *sum, int i,
 BondSPHLSMSpring::BondSPHLSMSpring(LAMMPS *_lmp) :
     Bond(_lmp), r0(nullptr), weight(nullptr), any_paper(0), any_cell(0), any_correction(0), any_volume(0), any_failure(0), damping(0),
     precision(PREC_DOUBLE), check_pending(1), cosine_sum(nullptr), nmax(0), dt_flag(0), dt2_min(BIG), ncell(0), maxcell(0),
-    cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1)
+    cell_dim(3), cell_nc(8), cell_corner(nullptr), cell_stamp(-1), nconn(0), cell_dt2(BIG)
 {
   hs = new HostState;
   comm_forward = 3;
@@ -296,61 +296,228 @@ int *BondSPHLSMSpring::broken_masks()
   return ib < 0 ? nullptr : atom->ivector[ib];
 }
 
+/* ----------------------------------------------------------------------
+   plain form of the cell model: every spring of the local cells becomes
+   one connection, found by its lower end's chain, with the cells (cell,
+   corner pair) that hold it; the cells' materials are mixed once.  A
+   connection whose cells sit on two ranks has an entry on each, with the
+   shares of that rank's cells: the sum is the same.
+------------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::build_connections()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  const int *type = atom->type;
+  const double *rmass = atom->rmass;
+  const double *mass = atom->mass;
+  const int nc = cell_nc, np = nc * (nc - 1) / 2;
+  auto &h = *hs;
+  if (ncell >= (1 << 26))    // conn_ref packs a cell and a corner pair in an int
+    error->one(FLERR, "Bond style sphlsm/spring: {} cells on one rank, at most 2^26: use more MPI ranks", ncell);
+  h.conn_head.assign(nall, -1);
+  h.conn_next.clear();
+  h.conn_ends.clear();
+  h.conn_axial.clear();
+  h.conn_ref.clear();
+  h.conn_r0.clear();
+  h.cell_conn.assign((size_t) np * ncell, -1);
+  h.cell_mat.assign(ncell, phys::CellMaterial());
+  h.cell_L.resize(ncell);
+  cell_dt2 = BIG;
+  nconn = 0;
+  for (int n = 0; n < ncell; n++) {
+    const int *corner = cell_corner[n];
+    phys::CellMaterial &cm = h.cell_mat[n];
+    for (int c = 0; c < nc; c++) {
+      const int i = corner[c];
+      cm.add_corner(hs->material[type[i]], rmass ? rmass[i] : mass[type[i]], nc);
+    }
+    const double L = h.cell_L[n] = hs->material[type[corner[0]]].L;
+    cell_dt2 = MIN(cell_dt2, cm.dt_squared(L, cell_dim));
+    for (int a = 0, p = 0; a < nc; a++)
+      for (int b = a + 1; b < nc; b++, p++) {
+        const int kind = phys::lsm_cell_pair_kind(a, b);
+        if (kind > 2) continue;
+        const int lo = MIN(corner[a], corner[b]), hi = MAX(corner[a], corner[b]);
+        const double r0 = kind == 1 ? L : M_SQRT2 * L;
+        int m = h.conn_head[lo];
+        while (m >= 0 && !(h.conn_ends[2 * m + 1] == hi && h.conn_r0[m] == r0)) m = h.conn_next[m];
+        if (m < 0) {
+          m = nconn++;
+          h.conn_next.push_back(h.conn_head[lo]);
+          h.conn_head[lo] = m;
+          h.conn_ends.insert(h.conn_ends.end(), {lo, hi});
+          h.conn_axial.push_back(kind == 1);
+          h.conn_r0.push_back(r0);
+          h.conn_ref.insert(h.conn_ref.end(), {-1, -1, -1, -1});
+        }
+        // the same two atoms are one spring of at most 4 cells (2^(dim-1) around an axial edge)
+        int *ref = &h.conn_ref[4 * m];
+        int slot = 0;
+        while (slot < 4 && ref[slot] >= 0) slot++;
+        if (slot == 4)
+          error->one(FLERR, "Bond style sphlsm/spring: a connection in more than 4 cells (overlapping lattices?)");
+        ref[slot] = n << 5 | p;
+        h.cell_conn[(size_t) np * n + p] = m;
+      }
+  }
+  h.conn_k.resize(nconn);
+  h.conn_b.resize(nconn);
+  h.conn_break.resize(nconn);
+  h.conn_r.resize(nconn);
+  h.cell_kvol.resize(ncell);
+  h.cell_tension.assign(ncell, 0.0);
+  assemble_connections(broken_masks());
+}
+
+/* ----------------------------------------------------------------------
+   the connections' constants from their cells' intact shares, and the
+   cells' volumetric moduli (none in a cell with a broken spring)
+------------------------------------------------------------------------- */
+
+void BondSPHLSMSpring::assemble_connections(const int *masks)
+{
+  auto &h = *hs;
+  for (int n = 0; n < ncell; n++) {
+    const unsigned broken = masks ? unsigned(masks[cell_corner[n][0]]) : 0u;
+    h.cell_kvol[n] = broken ? 0.0 : h.cell_mat[n].k.k_vol;
+  }
+  const auto mat = [&](int n) -> const phys::CellMaterial & { return h.cell_mat[n]; };
+  const auto mask = [&](int n) { return masks ? unsigned(masks[cell_corner[n][0]]) : 0u; };
+  for (int m = 0; m < nconn; m++) {
+    const auto c = phys::lsm_connection_constants(
+        h.conn_axial[m], [&](int s) { return h.conn_ref[4 * m + s]; }, mat, mask);
+    h.conn_k[m] = c.k;
+    h.conn_b[m] = c.b;
+    // a little short of the cells' own test (lsm_cell_breaks, in T), which decides
+    h.conn_break[m] = c.failure > 0.0 ? h.conn_r0[m] * (1.0 + c.failure) * (1.0 - 1.0e-6) : 0.0;
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 template <class T, bool COMPENSATED> void BondSPHLSMSpring::compute_cells()
 {
-  if (cell_stamp != neighbor->ncalls) build_cells();
-  int *cell_broken = broken_masks();
+  if (cell_stamp != neighbor->ncalls) {
+    build_cells();
+    build_connections();
+  }
+  // the volumetric term costs nothing where no material has one (nu = 1/4)
+  if (cell_dim == 3) {
+    if (any_volume) compute_connections<T, COMPENSATED, 3, true>();
+    else compute_connections<T, COMPENSATED, 3, false>();
+  } else {
+    if (any_volume) compute_connections<T, COMPENSATED, 2, true>();
+    else compute_connections<T, COMPENSATED, 2, false>();
+  }
+  if (dt_flag) dt2_min = MIN(dt2_min, cell_dt2);
+}
 
+/* ----------------------------------------------------------------------
+   lengths (for the volume and the breaking test), the cells' breaks and
+   tensions, then each connection's force once
+------------------------------------------------------------------------- */
+
+template <class T, bool COMPENSATED, int DIM, bool VOL> void BondSPHLSMSpring::compute_connections()
+{
+  constexpr int NC = 1 << DIM, NP = NC * (NC - 1) / 2;
+  auto &h = *hs;
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
-  const int *type = atom->type;
-  const double *rmass = atom->rmass;
-  const double *mass = atom->mass;
-  const LSMMaterial *mat = hs->material.data();
-  const double inv_nc = 1.0 / cell_nc;
+  const int *ends = h.conn_ends.data();
+  const double *r0 = h.conn_r0.data();
+  double *len = h.conn_r.data();
   auto *sum = force_sums<T, COMPENSATED>(atom->nlocal + atom->nghost);
+  const bool lengths_first = VOL || any_failure;
 
-  double dt2 = BIG;
-  for (int n = 0; n < ncell; n++) {
-    const int *corner = cell_corner[n];
-    phys::Vec3<T> xc[8], vc[8], fc[8];
-    phys::CellMaterial cm;
-    for (int c = 0; c < cell_nc; c++) {
-      const int i = corner[c];
-      // corners relative to corner 0, so that float keeps the cell's detail
-      xc[c] = {T(x[i][0] - x[corner[0]][0]), T(x[i][1] - x[corner[0]][1]), T(x[i][2] - x[corner[0]][2])};
-      vc[c] = damping ? phys::Vec3<T>{T(v[i][0]), T(v[i][1]), T(v[i][2])} : phys::Vec3<T>{T(0), T(0), T(0)};
-      cm.add_corner(mat[type[i]], rmass ? rmass[i] : mass[type[i]], cell_nc);
+  if (lengths_first) {
+    bool maybe = false;
+    for (int m = 0; m < nconn; m++) {
+      const int i = ends[2 * m], j = ends[2 * m + 1];
+      const T dx = T(x[i][0] - x[j][0]), dy = T(x[i][1] - x[j][1]), dz = T(x[i][2] - x[j][2]);
+      const T r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      len[m] = double(r);
+      if (h.conn_break[m] > 0.0 && double(r) > h.conn_break[m]) maybe = true;
     }
-    const double L = mat[type[corner[0]]].L;
-    const phys::CellConstants<T> ct = {T(cm.k.k_axial), T(cm.k.k_diag), T(cm.k.k_vol)};
-    const T ba = T(cm.b_axial), bd = T(cm.b_diag), fail = T(cm.failure);
-    unsigned broken = cell_broken ? unsigned(cell_broken[corner[0]]) : 0u;
-    // the volumetric term costs nothing where no material has one (nu = 1/4)
-    const auto out = cell_dim == 3
-        ? (any_volume ? phys::lsm_cell_forces<T, 3, true>(xc, vc, ct, ba, bd, T(L), fc, broken, fail)
-                      : phys::lsm_cell_forces<T, 3, false>(xc, vc, ct, ba, bd, T(L), fc, broken, fail))
-        : (any_volume ? phys::lsm_cell_forces<T, 2, true>(xc, vc, ct, ba, bd, T(L), fc, broken, fail)
-                      : phys::lsm_cell_forces<T, 2, false>(xc, vc, ct, ba, bd, T(L), fc, broken, fail));
-    if (cell_broken) cell_broken[corner[0]] = int(broken);    // irreversible: bits are only ever set
-    for (int c = 0; c < cell_nc; c++) add_force(f, sum, corner[c], fc[c].x, fc[c].y, fc[c].z);
-    if (evflag) {
-      // a cell is computed once, by the rank owning corner 0 (local)
-      if (eflag_global) energy += out.energy;
-      if (vflag_global)
-        for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
-      for (int c = 0; c < cell_nc; c++) {
-        if (eflag_atom) eatom[corner[c]] += out.energy * inv_nc;
-        if (vflag_atom)
-          for (int k = 0; k < 6; k++) vatom[corner[c]][k] += out.virial[k] * inv_nc;
+    int *masks = maybe ? broken_masks() : nullptr;
+    if (masks) {
+      bool changed = false;
+      for (int n = 0; n < ncell; n++) {
+        const int *cc = &h.cell_conn[(size_t) NP * n];
+        const unsigned old = unsigned(masks[cell_corner[n][0]]);
+        const unsigned now = phys::lsm_cell_breaks<T, DIM>(
+            old, [&](int p) { return T(len[cc[p]]); }, T(h.cell_L[n]), T(h.cell_mat[n].failure));
+        if (now != old) {
+          masks[cell_corner[n][0]] = int(now);    // irreversible: bits are only ever set
+          changed = true;
+        }
+      }
+      if (changed) assemble_connections(masks);
+    }
+  }
+
+  if (VOL) {
+    for (int n = 0; n < ncell; n++) {
+      T tension = T(0), e = T(0);
+      if (h.cell_kvol[n] != 0.0) {
+        const int *cc = &h.cell_conn[(size_t) NP * n];
+        const T L = T(h.cell_L[n]);
+        T ext = T(0);
+        for (int a = 0, p = 0; a < NC; a++)
+          for (int b = a + 1; b < NC; b++, p++)
+            if (phys::lsm_cell_pair_kind(a, b) == 1) ext += T(len[cc[p]]) - L;
+        tension = phys::lsm_cell_volume_tension<T, DIM>(T(h.cell_kvol[n]), L, ext, e);
+      }
+      h.cell_tension[n] = double(tension);
+      if (eflag_either && e != T(0)) {
+        if (eflag_global) energy += e;
+        if (eflag_atom)
+          for (int c = 0; c < NC; c++) eatom[cell_corner[n][c]] += e / NC;
       }
     }
-    if (dt_flag) dt2 = MIN(dt2, cm.dt_squared(L, cell_dim));
   }
-  dt2_min = MIN(dt2_min, dt2);
+
+  const double *kk = h.conn_k.data(), *bb = h.conn_b.data();
+  const int *ref = h.conn_ref.data(), *axial = h.conn_axial.data();
+  const double *tension_of = h.cell_tension.data();
+  const bool damped = damping;
+  for (int m = 0; m < nconn; m++) {
+    if (kk[m] == 0.0 && bb[m] == 0.0) continue;    // every share broken
+    const int i = ends[2 * m], j = ends[2 * m + 1];
+    const T dx = T(x[i][0] - x[j][0]), dy = T(x[i][1] - x[j][1]), dz = T(x[i][2] - x[j][2]);
+    const T r = lengths_first ? T(len[m]) : std::sqrt(dx * dx + dy * dy + dz * dz);
+    T tension = T(0);
+    if (VOL && axial[m])
+      for (int slot = 0; slot < 4 && ref[4 * m + slot] >= 0; slot++) tension += T(tension_of[ref[4 * m + slot] >> 5]);
+    T dvx = T(0), dvy = T(0), dvz = T(0);
+    if (damped) {
+      dvx = T(v[i][0] - v[j][0]);
+      dvy = T(v[i][1] - v[j][1]);
+      dvz = T(v[i][2] - v[j][2]);
+    }
+    const auto s = phys::lsm_connection_force<T>(T(kk[m]), T(bb[m]), tension, dx, dy, dz, r, T(r0[m]), dvx, dvy, dvz);
+    add_force(f, sum, i, s.f.x, s.f.y, s.f.z);
+    add_force(f, sum, j, -s.f.x, -s.f.y, -s.f.z);
+    if (evflag) {
+      // the connection's entry on this rank is its local cells' share: count it whatever its ends are
+      if (eflag_global) energy += s.energy;
+      if (eflag_atom) {
+        eatom[i] += 0.5 * s.energy;
+        eatom[j] += 0.5 * s.energy;
+      }
+      if (vflag_either) {
+        const double w[6] = {dx * s.f.x, dy * s.f.y, dz * s.f.z, dx * s.f.y, dx * s.f.z, dy * s.f.z};
+        for (int q = 0; q < 6; q++) {
+          if (vflag_global) virial[q] += w[q];
+          if (vflag_atom) {
+            vatom[i][q] += 0.5 * w[q];
+            vatom[j][q] += 0.5 * w[q];
+          }
+        }
+      }
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -636,5 +803,12 @@ double BondSPHLSMSpring::memory_usage()
   double bytes = Bond::memory_usage();
   bytes += 3.0 * nmax * sizeof(double);
   bytes += 8.0 * maxcell * sizeof(int);
+  const auto &h = *hs;
+  bytes += (double) (h.conn_ends.capacity() + h.conn_axial.capacity() + h.conn_ref.capacity() +
+                     h.cell_conn.capacity() + h.conn_head.capacity() + h.conn_next.capacity()) * sizeof(int);
+  bytes += (double) (h.conn_r0.capacity() + h.conn_k.capacity() + h.conn_b.capacity() + h.conn_break.capacity() +
+                     h.conn_r.capacity() + h.cell_L.capacity() + h.cell_kvol.capacity() +
+                     h.cell_tension.capacity()) * sizeof(double);
+  bytes += (double) h.cell_mat.capacity() * sizeof(phys::CellMaterial);
   return bytes;
 }

@@ -58,6 +58,19 @@ class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
     std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
     std::vector<SPHLSM_NS::phys::Sum3<float, false>> sums_float;    // per-atom force sums, float modes
     std::vector<SPHLSM_NS::phys::Sum3<float, true>> sums_kahan;
+    // cell model, plain form: each spring of the local cells once, as a connection that sums the shares of
+    // the cells holding it (build_connections), and the cells' own constants
+    std::vector<int> conn_ends;       // [2 nconn] local or ghost indices of the ends a, b
+    std::vector<int> conn_axial;      // 1: an axial edge (takes the cells' volumetric tension)
+    std::vector<int> conn_ref;        // [4 nconn] cell << 5 | corner pair of each cell holding it, -1 after the last
+    std::vector<double> conn_r0;      // rest length
+    std::vector<double> conn_k, conn_b;    // the intact shares' sums (assemble_connections)
+    std::vector<double> conn_break;   // a length past which some share may break, 0: none can
+    std::vector<double> conn_r;       // lengths of the last evaluation
+    std::vector<int> cell_conn;       // [pairs ncell] the connection of each corner pair, -1 (body diagonals)
+    std::vector<SPHLSM_NS::phys::CellMaterial> cell_mat;
+    std::vector<double> cell_L, cell_kvol, cell_tension;    // k_vol 0 where broken
+    std::vector<int> conn_head, conn_next;                  // build_connections' lookup by lower end
   };
   HostState *hs;
   int any_paper, any_cell, any_correction, any_volume, any_failure, damping;
@@ -74,7 +87,11 @@ class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
   int ncell, maxcell, cell_dim, cell_nc;
   int **cell_corner;     // [maxcell][8]
   bigint cell_stamp;     // neighbor->ncalls of the last cell list
+  int nconn;             // plain form: connections of the local cells
+  double cell_dt2;       // the cells' smallest time-step term (fixed per cell list)
   void build_cells();
+  void build_connections();
+  void assemble_connections(const int *masks);
   int broken_index();    // index of i_sphlsm_broken among the atoms' integer vectors, -1 without damage
   int *broken_masks();    // the atoms' i_sphlsm_broken, null without damage
 
@@ -82,6 +99,7 @@ class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
   virtual void grow_cosine_sum(int);
   template <class T, bool COMPENSATED> void compute_paper();
   template <class T, bool COMPENSATED> void compute_cells();
+  template <class T, bool COMPENSATED, int DIM, bool VOL> void compute_connections();
   template <class T, bool COMPENSATED> SPHLSM_NS::phys::Sum3<T, COMPENSATED> *force_sums(int nall);
   template <class T, bool COMPENSATED> void add_force_sums(int nall);
   template <bool COMPENSATED> auto &sum_vector()

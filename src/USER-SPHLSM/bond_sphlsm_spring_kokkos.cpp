@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 BondSPHLSMSpringKokkos<DeviceType>::BondSPHLSMSpringKokkos(LAMMPS *lmp) :
-    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), ibroken(-1)
+    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), cell_np(0), lengths_on(0), volume_on(0), ibroken(-1)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -150,7 +150,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute(int
   }
 
   dt2_min = BIG;
-  ndt2_paper = ndt2_cells = 0;
+  ndt2_paper = 0;
   EV_FLOAT ev;
   copymode = 1;
   if (any_paper) compute_paper_kk(ev);
@@ -387,49 +387,81 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 ====================================================================== */
 
 /* ----------------------------------------------------------------------
-   the host's cell list (BondSPHLSMSpring::build_cells) to the device, with
-   the per-atom rows into the per-corner force buffer
+   the host's cells and their connections (BondSPHLSMSpring::build_cells,
+   build_connections) to the device, with per-atom rows into the
+   per-connection force buffer
 ------------------------------------------------------------------------- */
+
+template <class V, class Dual, class Fill>
+static void upload(Dual &k, typename Dual::t_dev &d, const char *name, std::size_t n, const Fill &fill)
+{
+  k = Dual(name, n > 0 ? n : 1);
+  fill(k.view_host());
+  k.modify_host();
+  k.sync_device();
+  d = k.view_device();
+}
 
 template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cells()
 {
-  atomKK->sync(Host, X_MASK | TYPE_MASK | IARRAY_MASK | IVECTOR_MASK);
+  atomKK->sync(Host, X_MASK | TYPE_MASK | RMASS_MASK | IARRAY_MASK | IVECTOR_MASK);
   build_cells();
+  build_connections();
+  const auto &h = *hs;
   ncell_atoms = atom->nlocal + atom->nghost;
-  k_cell = Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType>("sphlsm/spring:cell", ncell);
-  std::vector<int> count(ncell_atoms + 1, 0);
-  for (int n = 0; n < ncell; n++)
-    for (int c = 0; c < 8; c++) {
-      k_cell.view_host()(n, c) = c < cell_nc ? cell_corner[n][c] : -1;
-      if (c < cell_nc) count[cell_corner[n][c]]++;
-    }
-  k_crow = Kokkos::DualView<int *, DeviceType>("sphlsm/spring:crow", ncell_atoms + 1);
-  int sum = 0;
-  for (int i = 0; i <= ncell_atoms; i++) {
-    k_crow.view_host()(i) = sum;
-    if (i < ncell_atoms) sum += count[i];
-  }
-  k_centry = Kokkos::DualView<int *, DeviceType>("sphlsm/spring:centry", sum > 0 ? sum : 1);
+  cell_np = cell_nc * (cell_nc - 1) / 2;
+
+  upload<int *[2]>(k_conn_ends, d_conn_ends, "sphlsm/spring:conn_ends", nconn, [&](auto a) {
+    for (int m = 0; m < nconn; m++) a(m, 0) = h.conn_ends[2 * m], a(m, 1) = h.conn_ends[2 * m + 1];
+  });
+  upload<int *[4]>(k_conn_ref, d_conn_ref, "sphlsm/spring:conn_ref", nconn, [&](auto a) {
+    for (int m = 0; m < nconn; m++)
+      for (int s = 0; s < 4; s++) a(m, s) = h.conn_ref[4 * m + s];
+  });
+  const auto flat_int = [&](auto &k, auto &d, const char *name, const std::vector<int> &src) {
+    upload<int *>(k, d, name, src.size(), [&](auto a) {
+      for (std::size_t q = 0; q < src.size(); q++) a(q) = src[q];
+    });
+  };
+  const auto flat_double = [&](auto &k, auto &d, const char *name, const std::vector<double> &src) {
+    upload<double *>(k, d, name, src.size(), [&](auto a) {
+      for (std::size_t q = 0; q < src.size(); q++) a(q) = src[q];
+    });
+  };
+  flat_int(k_conn_axial, d_conn_axial, "sphlsm/spring:conn_axial", h.conn_axial);
+  flat_int(k_cell_conn, d_cell_conn, "sphlsm/spring:cell_conn", h.cell_conn);
+  std::vector<int> owner(ncell);
+  for (int n = 0; n < ncell; n++) owner[n] = cell_corner[n][0];
+  flat_int(k_cell_owner, d_cell_owner, "sphlsm/spring:cell_owner", owner);
+  flat_double(k_conn_r0, d_conn_r0, "sphlsm/spring:conn_r0", h.conn_r0);
+  flat_double(k_conn_k, d_conn_k, "sphlsm/spring:conn_k", h.conn_k);
+  flat_double(k_conn_b, d_conn_b, "sphlsm/spring:conn_b", h.conn_b);
+  flat_double(k_cell_L, d_cell_L, "sphlsm/spring:cell_L", h.cell_L);
+  upload<phys::CellMaterial *>(k_cell_mat, d_cell_mat, "sphlsm/spring:cell_mat", ncell, [&](auto a) {
+    for (int n = 0; n < ncell; n++) a(n) = h.cell_mat[n];
+  });
+
+  // per-atom rows, by connection then end: a fixed summation order
+  std::vector<int> count(ncell_atoms + 1, 0), row(ncell_atoms + 1, 0), entry(2 * (std::size_t) nconn);
+  for (int m = 0; m < 2 * nconn; m++) count[h.conn_ends[m]]++;
+  for (int i = 0; i < ncell_atoms; i++) row[i + 1] = row[i] + count[i];
   std::fill(count.begin(), count.end(), 0);
-  for (int n = 0; n < ncell; n++)    // by cell, then corner: a fixed summation order
-    for (int c = 0; c < cell_nc; c++) {
-      const int i = cell_corner[n][c];
-      k_centry.view_host()(k_crow.view_host()(i) + count[i]++) = 8 * n + c;
-    }
-  for (auto *dv : {&k_crow, &k_centry}) {
-    dv->modify_host();
-    dv->template sync<DeviceType>();
+  for (int m = 0; m < 2 * nconn; m++) {
+    const int i = h.conn_ends[m];
+    entry[row[i] + count[i]++] = m;    // 2 (connection) + end
   }
-  k_cell.modify_host();
-  k_cell.template sync<DeviceType>();
-  d_cell = k_cell.template view<DeviceType>();
-  d_crow = k_crow.template view<DeviceType>();
-  d_centry = k_centry.template view<DeviceType>();
-  if ((int) d_celle.extent(0) < ncell) {
-    d_cellf = Kokkos::View<double *[3], DeviceType>("sphlsm/spring:cellf", 8 * ncell);
-    d_celle = Kokkos::View<double *, DeviceType>("sphlsm/spring:celle", ncell);
-    d_cellv = Kokkos::View<double *[6], DeviceType>("sphlsm/spring:cellv", ncell);
-    d_celldt2 = Kokkos::View<double *, DeviceType>("sphlsm/spring:celldt2", ncell);
+  flat_int(k_crow, d_crow, "sphlsm/spring:crow", row);
+  flat_int(k_centry, d_centry, "sphlsm/spring:centry", entry);
+
+  if ((int) d_conn_r.extent(0) < nconn) {
+    d_conn_r = Kokkos::View<double *, DeviceType>("sphlsm/spring:conn_r", nconn);
+    d_conne = Kokkos::View<double *, DeviceType>("sphlsm/spring:conne", nconn);
+    d_connf = Kokkos::View<double *[3], DeviceType>("sphlsm/spring:connf", nconn);
+    d_connv = Kokkos::View<double *[6], DeviceType>("sphlsm/spring:connv", nconn);
+  }
+  if ((int) d_cell_tension.extent(0) < ncell) {
+    d_cell_tension = Kokkos::View<double *, DeviceType>("sphlsm/spring:cell_tension", ncell);
+    d_cell_e = Kokkos::View<double *, DeviceType>("sphlsm/spring:cell_e", ncell);
   }
   cell_upload_stamp = neighbor->ncalls;
 }
@@ -446,11 +478,14 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cel
     atomKK->sync(execution_space, IVECTOR_MASK);
     d_ivector = atomKK->k_ivector.template view<DeviceType>();
   }
+  volume_on = any_volume;
+  lengths_on = any_volume || ibroken >= 0;
 
   if (precision == PREC_FLOAT) launch_cells<PREC_FLOAT>(ev);
   else if (precision == PREC_KAHAN) launch_cells<PREC_KAHAN>(ev);
   else launch_cells<PREC_DOUBLE>(ev);
-  ndt2_cells = dt_flag ? ncell : 0;
+  // the cells' time-step terms depend on their materials and masses only: fixed for a cell list
+  if (dt_flag) dt2_min = MIN(dt2_min, cell_dt2);
   if (ibroken >= 0) atomKK->modified(execution_space, IVECTOR_MASK);
 }
 
@@ -463,8 +498,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::compute_cel
 template <class DeviceType> double BondSPHLSMSpringKokkos<DeviceType>::dt_squared_min()
 {
   if (ndt2_paper > 0) dt2_min = MIN(dt2_min, min_of(d_dt2, ndt2_paper));
-  if (ndt2_cells > 0) dt2_min = MIN(dt2_min, min_of(d_celldt2, ndt2_cells));
-  ndt2_paper = ndt2_cells = 0;
+  ndt2_paper = 0;
   return dt2_min;
 }
 
@@ -481,12 +515,18 @@ template <class DeviceType>
 template <int PREC>
 void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
 {
-  EV_FLOAT evc;
-  if (cell_dim == 3) launch_cell_force<3, PREC>(evc);
-  else launch_cell_force<2, PREC>(evc);
-  if (eflag_global) ev.evdwl += evc.evdwl;
+  EV_FLOAT evcell, evconn;    // a reduction sets its result: one each
+  if (lengths_on) {
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnLength<PREC>>(0, nconn), *this);
+    if (cell_dim == 3) launch_cell_volume<3, PREC>(evcell);
+    else launch_cell_volume<2, PREC>(evcell);
+  }
+  using Force = Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<PREC>>;
+  if (evflag) Kokkos::parallel_reduce(Force(0, nconn), *this, evconn);
+  else Kokkos::parallel_for(Force(0, nconn), *this);
+  if (eflag_global) ev.evdwl += evcell.evdwl + evconn.evdwl;
   if (vflag_global)
-    for (int k = 0; k < 6; k++) ev.v[k] += evc.v[k];
+    for (int k = 0; k < 6; k++) ev.v[k] += evconn.v[k];
 
   if (evflag)
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncell_atoms), *this);
@@ -494,65 +534,122 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncell_atoms), *this);
 }
 
-// the volumetric term costs nothing where no material has one (nu = 1/4)
 template <class DeviceType>
 template <int DIM, int PREC>
-void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_force(EV_FLOAT &evc)
+void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_volume(EV_FLOAT &evc)
 {
-  if (any_volume) launch_cell_force_vol<DIM, PREC, true>(evc);
-  else launch_cell_force_vol<DIM, PREC, false>(evc);
-}
-
-template <class DeviceType>
-template <int DIM, int PREC, bool VOL>
-void BondSPHLSMSpringKokkos<DeviceType>::launch_cell_force_vol(EV_FLOAT &evc)
-{
-  using Policy = Kokkos::RangePolicy<DeviceType, TagSPHLSMCellForce<DIM, PREC, VOL>>;
+  using Policy = Kokkos::RangePolicy<DeviceType, TagSPHLSMCellVolume<DIM, PREC>>;
   if (evflag) Kokkos::parallel_reduce(Policy(0, ncell), *this, evc);
   else Kokkos::parallel_for(Policy(0, ncell), *this);
 }
 
 /* ----------------------------------------------------------------------
-   one cell: corner forces to the buffer, energy and virial reduced
+   one connection's length, for the cells' volume and breaking test
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int DIM, int PREC, bool VOL>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellForce<DIM, PREC, VOL>,
-                                                                         const int &n, EV_FLOAT &ev) const
+template <int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnLength<PREC>,
+                                                                         const int &m) const
 {
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
-  constexpr int NC = 1 << DIM;
-  phys::Vec3<T> xc[NC], vc[NC], fc[NC];
-  phys::CellMaterial cm;
-  for (int c = 0; c < NC; c++) {
-    const int i = d_cell(n, c), i0 = d_cell(n, 0);
-    // corners relative to corner 0, so that float keeps the cell's detail
-    xc[c] = {T(x(i, 0) - x(i0, 0)), T(x(i, 1) - x(i0, 1)), T(x(i, 2) - x(i0, 2))};
-    vc[c] = damping_on ? phys::Vec3<T>{T(v(i, 0)), T(v(i, 1)), T(v(i, 2))} : phys::Vec3<T>{T(0), T(0), T(0)};
-    cm.add_corner(d_material(type(i)), rmass_flag ? double(rmass(i)) : double(mass(type(i))), NC);
-  }
-  const double L = d_material(type(d_cell(n, 0))).L;
-  const phys::CellConstants<T> ct = {T(cm.k.k_axial), T(cm.k.k_diag), T(cm.k.k_vol)};
-  // the owner (corner 0, local) holds the cell's mask: one cell per owner, no race
-  unsigned broken = ibroken >= 0 ? unsigned(d_ivector(ibroken, d_cell(n, 0))) : 0u;
-  const auto out = phys::lsm_cell_forces<T, DIM, VOL>(xc, vc, ct, T(cm.b_axial), T(cm.b_diag), T(L), fc, broken,
-                                                      T(cm.failure));
-  if (ibroken >= 0) d_ivector(ibroken, d_cell(n, 0)) = int(broken);
-  for (int c = 0; c < NC; c++) {
-    d_cellf(8 * n + c, 0) = fc[c].x;
-    d_cellf(8 * n + c, 1) = fc[c].y;
-    d_cellf(8 * n + c, 2) = fc[c].z;
-  }
-  d_celle(n) = out.energy;
-  for (int k = 0; k < 6; k++) d_cellv(n, k) = out.virial[k];
-  ev.evdwl += out.energy;
-  for (int k = 0; k < 6; k++) ev.v[k] += out.virial[k];
-  if (dt_on) d_celldt2(n) = cm.dt_squared(L, DIM);
+  const int i = d_conn_ends(m, 0), j = d_conn_ends(m, 1);
+  const T dx = T(x(i, 0) - x(j, 0)), dy = T(x(i, 1) - x(j, 1)), dz = T(x(i, 2) - x(j, 2));
+  d_conn_r(m) = double(Kokkos::sqrt(dx * dx + dy * dy + dz * dz));
 }
 
 /* ----------------------------------------------------------------------
-   the corner forces of all cells of atom i, summed in a fixed order
+   one cell: its breaks (the owner, corner 0, holds its mask: one cell per
+   owner, no race) and its volumetric tension and energy
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int DIM, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellVolume<DIM, PREC>,
+                                                                         const int &n, EV_FLOAT &ev) const
+{
+  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
+  constexpr int NC = 1 << DIM, NP = NC * (NC - 1) / 2;
+  const int *cc = &d_cell_conn(NP * n);
+  const T L = T(d_cell_L(n));
+  unsigned broken = 0u;
+  if (ibroken >= 0) {
+    const int owner = d_cell_owner(n);
+    const unsigned old = unsigned(d_ivector(ibroken, owner));
+    broken = phys::lsm_cell_breaks<T, DIM>(
+        old, [&](int p) { return T(d_conn_r(cc[p])); }, L, T(d_cell_mat(n).failure));
+    if (broken != old) d_ivector(ibroken, owner) = int(broken);    // irreversible: bits are only ever set
+  }
+  T tension = T(0), e = T(0);
+  if (volume_on && !broken && d_cell_mat(n).k.k_vol != 0.0) {
+    T ext = T(0);
+    for (int a = 0, p = 0; a < NC; a++)
+      for (int b = a + 1; b < NC; b++, p++)
+        if (phys::lsm_cell_pair_kind(a, b) == 1) ext += T(d_conn_r(cc[p])) - L;
+    tension = phys::lsm_cell_volume_tension<T, DIM>(T(d_cell_mat(n).k.k_vol), L, ext, e);
+  }
+  d_cell_tension(n) = double(tension);
+  d_cell_e(n) = double(e);
+  ev.evdwl += double(e);
+}
+
+/* ----------------------------------------------------------------------
+   one connection's force to the buffer: its cells' intact shares (summed
+   here when springs can break, else assembled once on the host) and
+   their volumetric tensions; energy and virial reduced, and kept for the
+   per-atom sums (a cell's volumetric energy spread over its axial edges
+   reaches each corner as 1/2^DIM of it)
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnForce<PREC>, const int &m,
+                                                                         EV_FLOAT &ev) const
+{
+  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
+  const int i = d_conn_ends(m, 0), j = d_conn_ends(m, 1);
+  const bool axial = d_conn_axial(m);
+  double k = d_conn_k(m), b = d_conn_b(m);
+  if (ibroken >= 0) {
+    const auto c = phys::lsm_connection_constants(
+        axial, [&](int s) { return d_conn_ref(m, s); }, [&](int n) -> const phys::CellMaterial & { return d_cell_mat(n); },
+        [&](int n) { return unsigned(d_ivector(ibroken, d_cell_owner(n))); });
+    k = c.k;
+    b = c.b;
+  }
+  const T dx = T(x(i, 0) - x(j, 0)), dy = T(x(i, 1) - x(j, 1)), dz = T(x(i, 2) - x(j, 2));
+  const T r = lengths_on ? T(d_conn_r(m)) : T(Kokkos::sqrt(dx * dx + dy * dy + dz * dz));
+  T tension = T(0);
+  double evol = 0.0;
+  if (volume_on && axial)
+    for (int s = 0; s < 4 && d_conn_ref(m, s) >= 0; s++) {
+      tension += T(d_cell_tension(d_conn_ref(m, s) >> 5));
+      evol += d_cell_e(d_conn_ref(m, s) >> 5);
+    }
+  T dvx = T(0), dvy = T(0), dvz = T(0);
+  if (damping_on) {
+    dvx = T(v(i, 0) - v(j, 0));
+    dvy = T(v(i, 1) - v(j, 1));
+    dvz = T(v(i, 2) - v(j, 2));
+  }
+  phys::SpringOut<T> s = {{T(0), T(0), T(0)}, T(0)};
+  if (k != 0.0 || b != 0.0)    // else every share broken
+    s = phys::lsm_connection_force<T>(T(k), T(b), tension, dx, dy, dz, r, T(d_conn_r0(m)), dvx, dvy, dvz);
+  d_connf(m, 0) = s.f.x;
+  d_connf(m, 1) = s.f.y;
+  d_connf(m, 2) = s.f.z;
+  const double w[6] = {double(dx * s.f.x), double(dy * s.f.y), double(dz * s.f.z),
+                       double(dx * s.f.y), double(dx * s.f.z), double(dy * s.f.z)};
+  ev.evdwl += double(s.energy);
+  for (int q = 0; q < 6; q++) ev.v[q] += w[q];
+  // a cube has 12 axial edges, a square 4
+  if (eflag_atom_on) d_conne(m) = double(s.energy) + evol / (nc == 8 ? 12.0 : 4.0);
+  if (vflag_atom_on)
+    for (int q = 0; q < 6; q++) d_connv(m, q) = w[q];
+}
+
+/* ----------------------------------------------------------------------
+   the connection forces of atom i, summed in a fixed order
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
@@ -563,13 +660,13 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
   phys::Sum3<T, PREC == PREC_KAHAN> fsum;
   for (int p = d_crow(i); p < d_crow(i + 1); p++) {
-    const int e = d_centry(p);
-    fsum.add(T(d_cellf(e, 0)), T(d_cellf(e, 1)), T(d_cellf(e, 2)));
+    const int e = d_centry(p), m = e >> 1;
+    const T sign = (e & 1) ? T(-1) : T(1);
+    fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));
     if (EVFLAG) {
-      const int n = e / 8;
-      if (eflag_atom_on) d_eatom(i) += d_celle(n) / nc;
+      if (eflag_atom_on) d_eatom(i) += 0.5 * d_conne(m);
       if (vflag_atom_on)
-        for (int k = 0; k < 6; k++) d_vatom(i, k) += d_cellv(n, k) / nc;
+        for (int k = 0; k < 6; k++) d_vatom(i, k) += 0.5 * d_connv(m, k);
     }
   }
   f(i, 0) += fsum.x.value();

@@ -24,7 +24,9 @@ struct TagSPHLSMSpringFill {};
 struct TagSPHLSMSpringSort {};
 struct TagSPHLSMSpringCosines {};
 template <int EVFLAG, int PREC> struct TagSPHLSMSpringForce {};
-template <int DIM, int PREC, bool VOL> struct TagSPHLSMCellForce {};
+template <int PREC> struct TagSPHLSMConnLength {};
+template <int DIM, int PREC> struct TagSPHLSMCellVolume {};
+template <int PREC> struct TagSPHLSMConnForce {};
 template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
 
 /* ----------------------------------------------------------------------
@@ -33,8 +35,11 @@ template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
    so forces are written without atomics (each connection is evaluated
    from both ends).  Rows hold owned atoms (newton_bond off) or owned +
    ghost atoms (newton_bond on; ghost forces go back through reverse comm).
-   Cell model: one pass over the cells writes each corner's force to a
-   buffer, a second pass gathers them per atom, again without atomics.
+   Cell model: the host's connections of the local cells (each spring
+   once, BondSPHLSMSpring::build_connections) on the device; passes over
+   the connections (lengths), the cells (breaks, volumetric tension) and
+   the connections again (forces, to a buffer), then a gather per atom,
+   again without atomics.
 ------------------------------------------------------------------------- */
 
 template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpring {
@@ -54,13 +59,21 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringCosines, const int &) const;
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMSpringForce<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
-  template <int DIM, int PREC, bool VOL>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL>, const int &, EV_FLOAT &) const;
-  template <int DIM, int PREC, bool VOL>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellForce<DIM, PREC, VOL> tag, const int &n) const
+  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnLength<PREC>, const int &) const;
+  template <int DIM, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellVolume<DIM, PREC>, const int &, EV_FLOAT &) const;
+  template <int DIM, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellVolume<DIM, PREC> tag, const int &n) const
   {
     EV_FLOAT ev;    // without energy and virial (the sub-steps): a parallel_for, no reduction to wait for
     (*this)(tag, n, ev);
+  }
+  template <int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<PREC>, const int &, EV_FLOAT &) const;
+  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<PREC> tag, const int &m) const
+  {
+    EV_FLOAT ev;
+    (*this)(tag, m, ev);
   }
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
@@ -100,17 +113,25 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename tdual_scalar::t_dev d_eatom;
   typename tdual_virial::t_dev d_vatom;
 
-  // cell model: corners per cell, per-corner forces, and per-atom rows into them
-  Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType> k_cell;
-  typename Kokkos::DualView<int *[8], Kokkos::LayoutRight, DeviceType>::t_dev d_cell;
-  Kokkos::DualView<int *, DeviceType> k_crow, k_centry;
-  typename Kokkos::DualView<int *, DeviceType>::t_dev d_crow, d_centry;
-  Kokkos::View<double *[3], DeviceType> d_cellf;     // [ncell*8]
-  Kokkos::View<double *, DeviceType> d_celle;        // [ncell]
-  Kokkos::View<double *[6], DeviceType> d_cellv;     // [ncell]
-  Kokkos::View<double *, DeviceType> d_celldt2;      // [ncell]
+  // cell model: the connections (ends, cells holding them, constants), the cells (connection of each corner
+  // pair, material, owner), per-connection force buffers, and per-atom rows into them (2 m + end)
+  template <class V> using dual = Kokkos::DualView<V, Kokkos::LayoutRight, DeviceType>;
+  dual<int *[2]> k_conn_ends;
+  dual<int *[4]> k_conn_ref;
+  dual<int *> k_conn_axial, k_cell_conn, k_cell_owner, k_crow, k_centry;
+  dual<double *> k_conn_r0, k_conn_k, k_conn_b, k_cell_L;
+  dual<SPHLSM_NS::phys::CellMaterial *> k_cell_mat;
+  typename dual<int *[2]>::t_dev d_conn_ends;
+  typename dual<int *[4]>::t_dev d_conn_ref;
+  typename dual<int *>::t_dev d_conn_axial, d_cell_conn, d_cell_owner, d_crow, d_centry;
+  typename dual<double *>::t_dev d_conn_r0, d_conn_k, d_conn_b, d_cell_L;
+  typename dual<SPHLSM_NS::phys::CellMaterial *>::t_dev d_cell_mat;
+  Kokkos::View<double *, DeviceType> d_conn_r, d_conne, d_cell_tension, d_cell_e;
+  Kokkos::View<double *[3], DeviceType> d_connf;
+  Kokkos::View<double *[6], DeviceType> d_connv;
   bigint cell_upload_stamp;
-  int ncell_atoms;
+  int ncell_atoms, cell_np;
+  int lengths_on, volume_on;
   typename AT::t_int_2d_lr d_ivector;    // the atoms' integer vectors: row ibroken holds the cells' damage masks
   int ibroken;                           // that row, -1: no damage
 
@@ -120,7 +141,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename Kokkos::DualView<SPHLSM_NS::LSMMaterial *, DeviceType>::t_dev d_material;
 
   int nlocal, newton_bond, rmass_flag, damping_on, dt_on, correction_on, nc;
-  int ndt2_paper = 0, ndt2_cells = 0;    // rows and cells of the last compute's time-step terms not yet reduced
+  int ndt2_paper = 0;    // rows of the last compute's time-step terms not yet reduced
   int eflag_global_on, eflag_atom_on, vflag_global_on, vflag_atom_on;
 
   void grow_cosine_sum(int) override;
@@ -128,8 +149,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   void upload_cells();
   template <int PREC> void launch_paper(EV_FLOAT &);
   template <int PREC> void launch_cells(EV_FLOAT &);
-  template <int DIM, int PREC> void launch_cell_force(EV_FLOAT &);
-  template <int DIM, int PREC, bool VOL> void launch_cell_force_vol(EV_FLOAT &);
+  template <int DIM, int PREC> void launch_cell_volume(EV_FLOAT &);
 };
 
 }    // namespace LAMMPS_NS

@@ -291,16 +291,60 @@ namespace phys {
     return true;
   }
 
+  /// A cell's breaking rule: each spring (corner pairs one or two bits apart) whose strain r/r0 - 1, r =
+  /// length(p) of corner pair p, exceeds `failure` (> 0) breaks, its bit set; a cell torn in two loses all
+  /// its springs (it is no longer a cell: the torn faces become free surfaces, with the other cells'
+  /// shares).  Bits are only ever set: breaking is irreversible.
+  template <class T, int DIM, class Length>
+  SPHLSM_INLINE unsigned lsm_cell_breaks(unsigned broken, const Length &length, T L, T failure)
+  {
+    constexpr int NC = 1 << DIM;
+    if (failure > T(0))
+      for (int a = 0, p = 0; a < NC; a++)
+        for (int b = a + 1; b < NC; b++, p++) {
+          const int nbits = lsm_cell_pair_kind(a, b);
+          if (nbits <= 2 && length(p) > (nbits == 1 ? L : T(M_SQRT2) * L) * (T(1) + failure)) broken |= 1u << p;
+        }
+    if (broken && lsm_cell_split(broken, NC)) broken = lsm_cell_all_springs(NC);
+    return broken;
+  }
+
+  /// The volumetric term of an intact cell from the sum of its axial edges' extensions (r_e - L):
+  /// theta = sum/(2^(DIM-1) L), energy (1/2) K_v L^DIM theta^2, returned the tension it puts along every
+  /// axial edge, K_v L^DIM theta/(2^(DIM-1) L).
+  template <class T, int DIM> SPHLSM_INLINE T lsm_cell_volume_tension(T k_vol, T L, T extension_sum, T &energy)
+  {
+    constexpr T SHARE = T(1 << (DIM - 1));    // cells around an interior axial edge
+    const T theta = extension_sum / (SHARE * L);
+    T lpow = L;
+    for (int d = 1; d < DIM; d++) lpow *= L;
+    energy = T(0.5) * k_vol * lpow * theta * theta;
+    return k_vol * lpow * theta / (SHARE * L);
+  }
+
+  /// Force on end a of one cell-model connection (del = x_a - x_b, length r, rest length r0): spring k,
+  /// damping b on the relative normal velocity, and a tension (the cells' volumetric terms) along it,
+  /// F_a = -(k (r - r0) + b (dv . n) + tension) n.  Energy (1/2) k (r - r0)^2.
+  template <class T>
+  SPHLSM_INLINE SpringOut<T> lsm_connection_force(T k, T b, T tension, T delx, T dely, T delz, T r, T r0, T dvx,
+                                                  T dvy, T dvz)
+  {
+    const T rinv = r > T(0) ? T(1) / r : T(0);
+    const T nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
+    const T dl = r - r0;
+    const T vn = dvx * nx + dvy * ny + dvz * nz;
+    const T fmag = -(k * dl + b * vn + tension);
+    return {{fmag * nx, fmag * ny, fmag * nz}, T(0.5) * k * dl * dl};
+  }
+
   /// Forces on the 2^DIM corners of one cell (positions x, velocities v),
   /// rest lengths L and sqrt(2) L, damping b_axial, b_diag on the relative
   /// normal velocity of each spring.  VOL = false drops the volumetric term
   /// (K_v = 0, nu = 1/4) at compile time.  Damage: the springs whose bits
-  /// (lsm_cell_pair_bit) are set in `broken` are gone; with failure > 0 a
-  /// spring whose strain r/r0 - 1 exceeds it breaks here, before its force,
-  /// and its bit is set.  A cell with any spring broken has no volumetric
-  /// term (its volume is no longer held); a cell torn in two loses all its
-  /// springs (it is no longer a cell: the torn faces become free surfaces,
-  /// with the other cells' shares).  Breaking removes energy, adds none.
+  /// (lsm_cell_pair_bit) are set in `broken` are gone; with failure > 0 the
+  /// springs break by lsm_cell_breaks, before their forces.  A cell with
+  /// any spring broken has no volumetric term (its volume is no longer
+  /// held).  Breaking removes energy, adds none.
   template <class T, int DIM, bool VOL = true>
   SPHLSM_INLINE CellOut<T> lsm_cell_forces(const Vec3<T> *x, const Vec3<T> *v, const CellConstants<T> &c,
                                            T b_axial, T b_diag, T L, Vec3<T> *f, unsigned &broken,
@@ -308,32 +352,24 @@ namespace phys {
   {
     constexpr int NC = 1 << DIM;
     constexpr int NP = NC * (NC - 1) / 2;     // corner pairs
-    constexpr T SHARE = T(1 << (DIM - 1));    // cells around an interior axial edge
     CellOut<T> out = {T(0), {T(0), T(0), T(0), T(0), T(0), T(0)}};
     for (int a = 0; a < NC; a++) f[a] = {T(0), T(0), T(0)};
 
     // pass 1: lengths of the springs (corner pairs one or two bits apart) and,
     // from the axial ones, the volumetric strain of the cell
     T rr[NP];
-    T theta = T(0);
+    T extension = T(0);
     for (int a = 0, p = 0; a < NC; a++)
       for (int b = a + 1; b < NC; b++, p++) {
         const int nbits = lsm_cell_pair_kind(a, b);
         if (nbits > 2) continue;
         const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
         rr[p] = math::sqrt(dx * dx + dy * dy + dz * dz);
-        if (failure > T(0) && rr[p] > (nbits == 1 ? L : T(M_SQRT2) * L) * (T(1) + failure)) broken |= 1u << p;
-        if (VOL && nbits == 1) theta += rr[p] - L;
+        if (VOL && nbits == 1) extension += rr[p] - L;
       }
-    if (broken && lsm_cell_split(broken, NC)) broken = lsm_cell_all_springs(NC);
+    broken = lsm_cell_breaks<T, DIM>(broken, [&](int p) { return rr[p]; }, L, failure);
     T fvol = T(0);    // tension along every axial edge
-    if (VOL && !broken) {
-      theta /= SHARE * L;
-      T lpow = L;
-      for (int d = 1; d < DIM; d++) lpow *= L;
-      out.energy = T(0.5) * c.k_vol * lpow * theta * theta;
-      fvol = c.k_vol * lpow * theta / (SHARE * L);
-    }
+    if (VOL && !broken) fvol = lsm_cell_volume_tension<T, DIM>(c.k_vol, L, extension, out.energy);
 
     // pass 2: spring, damping and volumetric forces along each spring
     for (int a = 0, p = 0; a < NC; a++)
@@ -342,19 +378,15 @@ namespace phys {
         if (nbits > 2 || (broken >> p & 1u)) continue;
         const bool axial = nbits == 1;
         const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
-        const T r = rr[p];
-        const T rinv = r > T(0) ? T(1) / r : T(0);
-        const T nx = dx * rinv, ny = dy * rinv, nz = dz * rinv;
-        const T dl = r - (axial ? L : T(M_SQRT2) * L);
-        const T k = axial ? c.k_axial : c.k_diag;
-        const T vn = (v[a].x - v[b].x) * nx + (v[a].y - v[b].y) * ny + (v[a].z - v[b].z) * nz;
-        const T fmag = -(k * dl + (axial ? b_axial : b_diag) * vn + (axial ? fvol : T(0)));
-        const T fx = fmag * nx, fy = fmag * ny, fz = fmag * nz;
-        f[a].x += fx; f[a].y += fy; f[a].z += fz;
-        f[b].x -= fx; f[b].y -= fy; f[b].z -= fz;
-        out.energy += T(0.5) * k * dl * dl;
-        out.virial[0] += dx * fx; out.virial[1] += dy * fy; out.virial[2] += dz * fz;
-        out.virial[3] += dx * fy; out.virial[4] += dx * fz; out.virial[5] += dy * fz;
+        const auto s = lsm_connection_force<T>(axial ? c.k_axial : c.k_diag, axial ? b_axial : b_diag,
+                                               axial ? fvol : T(0), dx, dy, dz, rr[p],
+                                               axial ? L : T(M_SQRT2) * L, v[a].x - v[b].x, v[a].y - v[b].y,
+                                               v[a].z - v[b].z);
+        f[a].x += s.f.x; f[a].y += s.f.y; f[a].z += s.f.z;
+        f[b].x -= s.f.x; f[b].y -= s.f.y; f[b].z -= s.f.z;
+        out.energy += s.energy;
+        out.virial[0] += dx * s.f.x; out.virial[1] += dy * s.f.y; out.virial[2] += dz * s.f.z;
+        out.virial[3] += dx * s.f.y; out.virial[4] += dx * s.f.z; out.virial[5] += dy * s.f.z;
       }
     return out;
   }
@@ -401,6 +433,29 @@ namespace phys {
       return 0.5 * mmin / lsm_cell_stiffness_bound(k, L, dim);
     }
   };
+
+
+  /// One connection's constants, summed over the cells holding it: ref(s) for s = 0..3 is cell << 5 | corner
+  /// pair of each (-1 after the last), mat(n) a cell's CellMaterial, mask(n) its broken springs; a broken
+  /// share adds nothing.  breaking: the weakest intact share's failure strain (0: none can break).
+  struct ConnectionConstants {
+    double k = 0.0, b = 0.0, failure = 0.0;
+  };
+  template <class Ref, class Mat, class Mask>
+  SPHLSM_INLINE ConnectionConstants lsm_connection_constants(bool axial, const Ref &ref, const Mat &mat,
+                                                             const Mask &mask)
+  {
+    ConnectionConstants out;
+    for (int s = 0; s < 4 && ref(s) >= 0; s++) {
+      const int n = ref(s) >> 5, p = ref(s) & 31;
+      if (mask(n) >> p & 1u) continue;
+      const CellMaterial &cm = mat(n);
+      out.k += axial ? cm.k.k_axial : cm.k.k_diag;
+      out.b += axial ? cm.b_axial : cm.b_diag;
+      if (cm.failure > 0.0 && (out.failure == 0.0 || cm.failure < out.failure)) out.failure = cm.failure;
+    }
+    return out;
+  }
 
 
   /* ======================================================================
