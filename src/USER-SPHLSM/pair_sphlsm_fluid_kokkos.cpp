@@ -207,10 +207,12 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     repack_role_kk(phys::ROLE_SOLID);
   }
   if (eflag_global) {    // what compute pair reads: this rank's list entries and pairs in reach
-    long listed = 0, reached = 0;
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidCount>(0, inum), *this, listed, reached);
-    pvector[0] = double(listed);
-    pvector[1] = double(reached);
+    // one reduction of the functor's own value type (two results would wrap the functor in a combined
+    // reducer, which a GPU compiler rejects: its destructor is host code); counts are exact in doubles
+    EV_FLOAT counts;
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidCount>(0, inum), *this, counts);
+    pvector[0] = counts.evdwl;
+    pvector[1] = counts.ecoul;
   }
   EV_FLOAT ev;
   if (half_kk) {
@@ -399,10 +401,13 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 
 template <class DeviceType>
 KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidCount, const int &ii,
-                                                                        long &listed, long &reached) const
+                                                                        EV_FLOAT &counts) const
 {
+  long listed = 0, reached = 0;
   if (d_packed_f.extent(0) > 0) count_row<float>(d_ilist(ii), listed, reached);
   else count_row<double>(d_ilist(ii), listed, reached);
+  counts.evdwl += double(listed);    // list entries
+  counts.ecoul += double(reached);   // of them, pairs within 2h
 }
 
 template <class DeviceType>

@@ -84,7 +84,7 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   template <class Var, int VIRIAL>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidSumChunks, const int &, EV_FLOAT &) const;
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidCount, const int &, long &, long &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidCount, const int &, EV_FLOAT &) const;
   template <class T> KOKKOS_INLINE_FUNCTION void count_row(int, long &, long &) const;
   void init_list(int, class NeighList *) override;
   double memory_usage() override;
