@@ -378,12 +378,9 @@ void BondSPHLSMSpring::build_connections()
 void BondSPHLSMSpring::assemble_connections(const int *masks)
 {
   auto &h = *hs;
-  for (int n = 0; n < ncell; n++) {
-    const unsigned broken = masks ? unsigned(masks[cell_corner[n][0]]) : 0u;
-    h.cell_kvol[n] = broken ? 0.0 : h.cell_mat[n].k.k_vol;
-  }
   const auto mat = [&](int n) -> const phys::CellMaterial & { return h.cell_mat[n]; };
   const auto mask = [&](int n) { return masks ? unsigned(masks[cell_corner[n][0]]) : 0u; };
+  for (int n = 0; n < ncell; n++) h.cell_kvol[n] = mask(n) ? 0.0 : h.cell_mat[n].k.k_vol;
   for (int m = 0; m < nconn; m++) {
     const auto c = phys::lsm_connection_constants(
         h.conn_axial[m], [&](int s) { return h.conn_ref[4 * m + s]; }, mat, mask);

@@ -58,8 +58,8 @@ class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
     std::vector<SPHLSM_NS::LSMMaterial> material;    // per atom type [ntypes+1]
     std::vector<SPHLSM_NS::phys::Sum3<float, false>> sums_float;    // per-atom force sums, float modes
     std::vector<SPHLSM_NS::phys::Sum3<float, true>> sums_kahan;
-    // cell model, plain form: each spring of the local cells once, as a connection that sums the shares of
-    // the cells holding it (build_connections), and the cells' own constants
+    // cell model: each spring of the local cells once, as a connection that sums the shares of the cells
+    // holding it, and the cells' own constants (build_connections; the /kk form copies them to the device)
     std::vector<int> conn_ends;       // [2 nconn] local or ghost indices of the ends a, b
     std::vector<int> conn_axial;      // 1: an axial edge (takes the cells' volumetric tension)
     std::vector<int> conn_ref;        // [4 nconn] cell << 5 | corner pair of each cell holding it, -1 after the last
@@ -87,7 +87,7 @@ class BondSPHLSMSpring : public Bond, public SPHLSM_NS::LatticeModel {
   int ncell, maxcell, cell_dim, cell_nc;
   int **cell_corner;     // [maxcell][8]
   bigint cell_stamp;     // neighbor->ncalls of the last cell list
-  int nconn;             // plain form: connections of the local cells
+  int nconn;             // connections of the local cells
   double cell_dt2;       // the cells' smallest time-step term (fixed per cell list)
   void build_cells();
   void build_connections();

@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 BondSPHLSMSpringKokkos<DeviceType>::BondSPHLSMSpringKokkos(LAMMPS *lmp) :
-    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), cell_np(0), lengths_on(0), volume_on(0), ibroken(-1)
+    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), lengths_on(0), volume_on(0), ibroken(-1)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -392,7 +392,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
    per-connection force buffer
 ------------------------------------------------------------------------- */
 
-template <class V, class Dual, class Fill>
+template <class Dual, class Fill>
 static void upload(Dual &k, typename Dual::t_dev &d, const char *name, std::size_t n, const Fill &fill)
 {
   k = Dual(name, n > 0 ? n : 1);
@@ -409,22 +409,21 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cell
   build_connections();
   const auto &h = *hs;
   ncell_atoms = atom->nlocal + atom->nghost;
-  cell_np = cell_nc * (cell_nc - 1) / 2;
 
-  upload<int *[2]>(k_conn_ends, d_conn_ends, "sphlsm/spring:conn_ends", nconn, [&](auto a) {
+  upload(k_conn_ends, d_conn_ends, "sphlsm/spring:conn_ends", nconn, [&](auto a) {
     for (int m = 0; m < nconn; m++) a(m, 0) = h.conn_ends[2 * m], a(m, 1) = h.conn_ends[2 * m + 1];
   });
-  upload<int *[4]>(k_conn_ref, d_conn_ref, "sphlsm/spring:conn_ref", nconn, [&](auto a) {
+  upload(k_conn_ref, d_conn_ref, "sphlsm/spring:conn_ref", nconn, [&](auto a) {
     for (int m = 0; m < nconn; m++)
       for (int s = 0; s < 4; s++) a(m, s) = h.conn_ref[4 * m + s];
   });
   const auto flat_int = [&](auto &k, auto &d, const char *name, const std::vector<int> &src) {
-    upload<int *>(k, d, name, src.size(), [&](auto a) {
+    upload(k, d, name, src.size(), [&](auto a) {
       for (std::size_t q = 0; q < src.size(); q++) a(q) = src[q];
     });
   };
   const auto flat_double = [&](auto &k, auto &d, const char *name, const std::vector<double> &src) {
-    upload<double *>(k, d, name, src.size(), [&](auto a) {
+    upload(k, d, name, src.size(), [&](auto a) {
       for (std::size_t q = 0; q < src.size(); q++) a(q) = src[q];
     });
   };
@@ -437,7 +436,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cell
   flat_double(k_conn_k, d_conn_k, "sphlsm/spring:conn_k", h.conn_k);
   flat_double(k_conn_b, d_conn_b, "sphlsm/spring:conn_b", h.conn_b);
   flat_double(k_cell_L, d_cell_L, "sphlsm/spring:cell_L", h.cell_L);
-  upload<phys::CellMaterial *>(k_cell_mat, d_cell_mat, "sphlsm/spring:cell_mat", ncell, [&](auto a) {
+  upload(k_cell_mat, d_cell_mat, "sphlsm/spring:cell_mat", ncell, [&](auto a) {
     for (int n = 0; n < ncell; n++) a(n) = h.cell_mat[n];
   });
 

@@ -130,7 +130,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   Kokkos::View<double *[3], DeviceType> d_connf;
   Kokkos::View<double *[6], DeviceType> d_connv;
   bigint cell_upload_stamp;
-  int ncell_atoms, cell_np;
+  int ncell_atoms;
   int lengths_on, volume_on;
   typename AT::t_int_2d_lr d_ivector;    // the atoms' integer vectors: row ibroken holds the cells' damage masks
   int ibroken;                           // that row, -1: no damage
