@@ -659,7 +659,6 @@ void PairSPHLSMFluid::init_checks()
   }
   props[0] = {};
   mdbc_checks();
-  exclude_boundary_pairs();
   // the XSPH sum only if a fix uses it (fix sphlsm/integrate xsph epsilon > 0)
   params.xsph = 0;
   for (const auto &ifix : modify->get_fix_list()) {
@@ -668,45 +667,12 @@ void PairSPHLSMFluid::init_checks()
     if (eps && *eps > 0.0) params.xsph = 1;
   }
   if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: {}\n", settings_line());
-}
-
-/* ----------------------------------------------------------------------
-   no neighbor list holds a pair of boundary particles: DBC and mDBC need
-   none (phys::sph_interacts), and the pair loop would find and skip each
-   (a dam break's walls are most of its particles).  LAMMPS' type
-   exclusions (neigh_modify exclude type), redone at every init so that
-   they follow the roles when pair_coeff changes them between runs; a
-   user's own exclusions stay as they are.
-------------------------------------------------------------------------- */
-
-void PairSPHLSMFluid::exclude_boundary_pairs()
-{
-  auto find = [&](int i, int j) {
-    for (int m = 0; m < neighbor->nex_type; m++)
-      if ((neighbor->ex1_type[m] == i && neighbor->ex2_type[m] == j) ||
-          (neighbor->ex1_type[m] == j && neighbor->ex2_type[m] == i))
-        return m;
-    return -1;
-  };
-  for (const auto &[i, j] : excluded) {
-    const int m = find(i, j);
-    if (m < 0) continue;    // neigh_modify exclude none cleared it
-    for (int k = m + 1; k < neighbor->nex_type; k++) {
-      neighbor->ex1_type[k - 1] = neighbor->ex1_type[k];
-      neighbor->ex2_type[k - 1] = neighbor->ex2_type[k];
-    }
-    neighbor->nex_type--;
-  }
-  excluded.clear();
+  int walls = 0;    // init_one gives their pairs cutoff 0
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++)
-      if (roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY && find(i, j) < 0) {
-        neighbor->modify_params(fmt::format("exclude type {} {}", i, j));
-        excluded.emplace_back(i, j);
-      }
-  if (!excluded.empty() && comm->me == 0)
-    utils::logmesg(lmp, "SPH-LSM: boundary-boundary pairs left out of the neighbor lists ({} type pair{})\n",
-                   excluded.size(), excluded.size() > 1 ? "s" : "");
+    for (int j = i; j <= atom->ntypes; j++) walls += roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY;
+  if (walls && comm->me == 0)
+    utils::logmesg(lmp, "SPH-LSM: boundary-boundary pairs left out of the neighbor lists ({} type pair{})\n", walls,
+                   walls > 1 ? "s" : "");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -715,6 +681,9 @@ double PairSPHLSMFluid::init_one(int i, int j)
 {
   if (setflag[i][j] == 0 && roles[i] != phys::ROLE_NONE && roles[j] != phys::ROLE_NONE)
     setflag[i][j] = 1;    // mixing: SPH types interact (as phys::sph_interacts says)
+  // two boundary particles never interact (DBC and mDBC, phys::sph_interacts) and no other style of this
+  // plugin reads their pairs: cutoff 0 keeps them out of the lists (the walls are most of a dam break)
+  if (roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY) return 0.0;
   // mDBC: a boundary particle reaches the fluid around its ghost node; the pair loop stops at 2h
   const bool ghost_reach = mdbc && ((roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_FLUID) ||
                                     (roles[j] == phys::ROLE_BOUNDARY && roles[i] == phys::ROLE_FLUID));

@@ -17,8 +17,6 @@ PairStyle(sphlsm/fluid,PairSPHLSMFluid);
 #include "sphlsm_physics.h"
 
 #include <string>
-#include <utility>
-#include <vector>
 #include <type_traits>
 
 namespace LAMMPS_NS {
@@ -108,8 +106,6 @@ class PairSPHLSMFluid : public Pair, public SPHLSM_NS::FluidModel {
   void init_checks();
   void mdbc_checks();
   template <class T> void count_pairs();
-  void exclude_boundary_pairs();
-  std::vector<std::pair<int, int>> excluded;    // the type exclusions this style added (exclude_boundary_pairs)
   std::string type_coeffs(int) const;
   std::string settings_line() const;
   virtual void grow_arrays(int);
