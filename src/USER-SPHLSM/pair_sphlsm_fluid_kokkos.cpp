@@ -219,7 +219,14 @@ template <class DeviceType> void PairSPHLSMFluidKokkos<DeviceType>::compute(int 
     // the blocks' sums: per block SPH_NACC values (and with the virial 6) for every atom, zeroed as they are added
     nchunk = typename DeviceType::execution_space().concurrency();
     inum_kk = inum;
-    chunk_rows = (inum + nchunk - 1) / nchunk;
+    if ((int) d_chunk_first.extent(0) != nchunk + 1)
+      d_chunk_first = decltype(d_chunk_first)("sphlsm/fluid:chunk_first", nchunk + 1);
+    if ((int) d_row_work.extent(0) < inum)
+      d_row_work = decltype(d_row_work)("sphlsm/fluid:row_work", inum + inum / 8 + 1);
+    work_total = 0;
+    Kokkos::parallel_scan(Kokkos::RangePolicy<DeviceType>(0, inum),
+                          SPHLSMFluidRowWork<DeviceType>{d_ilist, d_numneigh, d_row_work}, work_total);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMFluidChunkBounds>(0, nchunk + 1), *this);
     newton_kk = force->newton_pair;
     nsum = newton_kk ? nall : nlocal;    // whose virial halves count (as the plain form)
     if (chunk_atoms != nmax) {
@@ -458,7 +465,7 @@ template <class DeviceType> double PairSPHLSMFluidKokkos<DeviceType>::memory_usa
 {
   return Pair::memory_usage() + 6.0 * nmax * sizeof(double) + d_packed.size() * sizeof(double) +
          d_packed_f.size() * sizeof(float) + (d_acc.size() + d_vhalf.size() + d_stage.size()) * sizeof(double) +
-         d_stage_f.size() * sizeof(float) + d_near.size() * sizeof(int);
+         d_stage_f.size() * sizeof(float) + d_near.size() * sizeof(int) + d_row_work.size() * sizeof(long);
 }
 
 /* ----------------------------------------------------------------------
@@ -483,8 +490,8 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
   const phys::SPHScatter scatter = {acc, vh, d_stage.data() + c * phys::SPH_NSTAGE * chunk_stride, chunk_stride,
                                     stage_f};
   const T cut2 = T(4) * prm.h * prm.h;
-  const int end = (c + 1) * chunk_rows < inum_kk ? (c + 1) * chunk_rows : inum_kk;
-  for (int ii = c * chunk_rows; ii < end; ii++) {
+  const int end = d_chunk_first(c + 1);
+  for (int ii = d_chunk_first(c); ii < end; ii++) {
     const int i = d_ilist(ii);
     if (int(packed_value(i, phys::PK_ROLE)) == phys::ROLE_NONE) continue;
     const int jnum = phys::sph_in_reach(i, int(d_numneigh(i)), neighbour_row(d_neighbors, i), packed_value, cut2, near);
@@ -493,6 +500,25 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
                                                                  scatter);
     scatter.template add_own<VIRIAL>(i, r);
   }
+}
+
+/* ----------------------------------------------------------------------
+   neigh half: block c starts at the first row whose running sum passes
+   c / nchunk of the total (block nchunk: the end)
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPHLSMFluidChunkBounds,
+                                                                        const int &c) const
+{
+  const long target = work_total * c / nchunk;
+  int lo = 0, hi = inum_kk;    // the first ii with d_row_work(ii) > target
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (d_row_work(mid) > target) hi = mid;
+    else lo = mid + 1;
+  }
+  d_chunk_first(c) = c == nchunk ? inum_kk : lo;
 }
 
 /* ----------------------------------------------------------------------

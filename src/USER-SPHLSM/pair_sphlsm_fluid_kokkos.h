@@ -25,9 +25,22 @@ struct TagSPHLSMFluidEOS {};
 struct TagSPHLSMFluidExtrapolate {};
 struct TagSPHLSMFluidMDBC {};
 struct TagSPHLSMFluidRepack {};
+// neigh half: the running sum of the rows' work, a row's list entries and a few for the row itself (its
+// sums and their scatter); its own functor, as the pair's value_type is EV_FLOAT
+template <class DeviceType> struct SPHLSMFluidRowWork {
+  typedef long value_type;
+  typename ArrayTypes<DeviceType>::t_int_1d_randomread ilist, numneigh;
+  Kokkos::View<long *, DeviceType> work;
+  KOKKOS_INLINE_FUNCTION void operator()(const int ii, long &sum, const bool final) const
+  {
+    sum += long(numneigh(ilist(ii))) + 8;
+    if (final) work(ii) = sum;
+  }
+};
 template <class Var, int EVFLAG> struct TagSPHLSMFluidForce {};    // Var: a phys::SPHVariant
 template <class Var, int VIRIAL> struct TagSPHLSMFluidForceHalf {};
 struct TagSPHLSMFluidSumChunks {};
+struct TagSPHLSMFluidChunkBounds {};
 struct TagSPHLSMFluidCount {};
 struct TagSPHLSMFluidPackForward {};
 struct TagSPHLSMFluidUnpackForward {};
@@ -84,6 +97,7 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   template <class Var, int VIRIAL>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidForceHalf<Var, VIRIAL>, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidSumChunks, const int &, EV_FLOAT &) const;
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidChunkBounds, const int &) const;
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMFluidCount, const int &, EV_FLOAT &) const;
   template <class T> KOKKOS_INLINE_FUNCTION void count_row(int, long &, long &) const;
   void init_list(int, class NeighList *) override;
@@ -144,7 +158,11 @@ class PairSPHLSMFluidKokkos : public PairSPHLSMFluid, public SPHLSM_NS::FluidMod
   // neigh half (host): per block of rows its sums (phys::SPHScatter's acc, SPH_NACC per atom), virial
   // halves (6 per atom), neighbours' shares (stage) and neighbours in reach (near); zeroed as they are added
   int half_kk = 0;                 // the half-list form runs (init_style)
-  int nchunk = 0, chunk_rows = 0, inum_kk = 0, nsum = 0, newton_kk = 0;
+  int nchunk = 0, inum_kk = 0, nsum = 0, newton_kk = 0;
+  // the blocks' rows: like shares of list entries, not of rows (a dam break's wall rows hold few)
+  Kokkos::View<long *, DeviceType> d_row_work;      // running sum of the rows' entries (+ a row's own cost)
+  Kokkos::View<int *, DeviceType> d_chunk_first;    // block c: rows d_chunk_first(c) to d_chunk_first(c + 1)
+  long work_total = 0;
   long chunk_atoms = 0, chunk_stride = 0;    // atoms a block's sums hold; the stage's row stride
   Kokkos::View<double *, DeviceType> d_acc, d_vhalf, d_stage;
   Kokkos::View<float *, DeviceType> d_stage_f;    // precision float: a staged row's shares and values
