@@ -2,8 +2,8 @@
 """3-D dam break with an obstacle: SPHERIC benchmark test 2 (Kleefsman et al.
 2005, J. Comput. Phys. 206: 363-393).
 
-    python3 dambreak3d.py [--dp 0.04] [--tend 2] [--walls dbc|mdbc] [--mode plain|kk] [--balance none|start|fix]
-                          [--out DIR] [--plots]
+    python3 dambreak3d.py [--dp 0.04] [--tend 2] [--walls dbc|mdbc] [--mode plain|kk] [--split y|auto]
+                          [--balance none|start|fix] [--out DIR] [--plots]
 
 Tank 3.22 x 1.0 x 1.0 m; water 1.228 m long (x from 1.992 to 3.22 m), 1.0 m
 wide, 0.55 m deep; a box 0.161 x 0.403 x 0.161 m on the floor, x from 0.6635
@@ -61,7 +61,7 @@ def obstacle_normals(x, t, n):
     return np.where(((t == 2) & np.any(inside != 0, axis=1))[:, None], inside, n)
 
 
-def commands(dp, probe_file, every, walls="dbc"):
+def commands(dp, probe_file, every, walls="dbc", split="y"):
     h = fluid.smoothing_length(dp, 3)
     layers = int(-(-2 * h // dp))
     w = layers * dp
@@ -72,8 +72,11 @@ def commands(dp, probe_file, every, walls="dbc"):
     cmds = [
         "units si", "dimension 3", "boundary f f f", "atom_style atomic", "atom_modify map array",
         f"lattice sc {dp} origin 0.5 0.5 0.5",
-        f"region box block {-w} {3.22 + w} {-w} {1.0 + w} {-w} 1.0 units box", "create_box 2 box",
-        f"region water block 1.992 3.22 0 1.0 0 {H} units box", "create_atoms 1 region water",
+        f"region box block {-w} {3.22 + w} {-w} {1.0 + w} {-w} 1.0 units box"]
+    if split == "y":    # ranks across the width: each a half of the water and walls at every time (the flow is in x-z)
+        cmds += ["processors 1 * 1"]
+    cmds += [
+        "create_box 2 box", f"region water block 1.992 3.22 0 1.0 0 {H} units box", "create_atoms 1 region water",
         "region tank block 0 3.22 0 1.0 0 INF side out units box", "create_atoms 2 region tank",
         "region obstacle block {} {} {} {} {} {} units box".format(*(v for pair in zip(*OBSTACLE) for v in pair)),
         "create_atoms 2 region obstacle",
@@ -102,9 +105,14 @@ def main(argv=None):
     ap.add_argument("--tend", type=float, default=2.0)
     ap.add_argument("--mode", default="plain", choices=["plain", "kk"])
     ap.add_argument("--walls", default="dbc", choices=["dbc", "mdbc"])
+    ap.add_argument("--split", default="y", choices=["y", "auto"],
+                    help="MPI ranks' domains: y: slabs across the tank's width (processors 1 * 1), each rank "
+                         "a like share of water and walls throughout; auto: LAMMPS' grid (along x on 2 ranks: "
+                         "one rank the water, the other walls)")
     ap.add_argument("--balance", default="none", choices=["none", "start", "fix"],
-                    help="MPI ranks' load balance: none; start: once after the set-up (balance shift x, "
-                         "weighted by neighbour counts); fix: also every 400 steps where the imbalance passes 1.05")
+                    help="MPI ranks' load balance: none; start: once after the set-up (balance shift along the "
+                         "split, weighted by neighbour counts); fix: also every 400 steps where the imbalance "
+                         "passes 1.05")
     ap.add_argument("--out", default=".")
     ap.add_argument("--plots", action="store_true")
     ap.add_argument("--replot", action="store_true", help="only plot OUT/probes.txt of an earlier run")
@@ -114,16 +122,17 @@ def main(argv=None):
         return
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    cmds, info = commands(a.dp, str(out / "probes.txt"), 10, a.walls)
+    cmds, info = commands(a.dp, str(out / "probes.txt"), 10, a.walls, a.split)
     lmp = instance(a.mode, log=out / "log.lammps")
     lmp.commands_list(cmds)
     if a.walls == "mdbc":
         fluid.set_normals(lmp, obstacle_normals)
     lmp.command("run 0")
-    if a.balance != "none":    # the water starts on one side: weigh the ranks' shares by their pairs
-        lmp.command("balance 1.0 shift x 20 1.02 weight neigh 1.0")
+    axis = "y" if a.split == "y" else "x"
+    if a.balance != "none":    # weigh the ranks' shares by their pairs (with split auto the water starts on one side)
+        lmp.command(f"balance 1.0 shift {axis} 20 1.02 weight neigh 1.0")
     if a.balance == "fix":
-        lmp.command("fix balance all balance 400 1.05 shift x 10 1.02 weight neigh 1.0")
+        lmp.command(f"fix balance all balance 400 1.05 shift {axis} 10 1.02 weight neigh 1.0")
     me = lmp.extract_setting("world_rank")
     t0, steps, rmax, rmin = time.perf_counter(), 0, RHO0, RHO0
     while lmp.get_thermo("time") < a.tend:
