@@ -520,9 +520,8 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     if (cell_dim == 3) launch_cell_volume<3, PREC>(evcell);
     else launch_cell_volume<2, PREC>(evcell);
   }
-  using Force = Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<PREC>>;
-  if (evflag) Kokkos::parallel_reduce(Force(0, nconn), *this, evconn);
-  else Kokkos::parallel_for(Force(0, nconn), *this);
+  if (evflag) Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<1, PREC>>(0, nconn), *this, evconn);
+  else Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<0, PREC>>(0, nconn), *this);
   if (eflag_global) ev.evdwl += evcell.evdwl + evconn.evdwl;
   if (vflag_global)
     for (int k = 0; k < 6; k++) ev.v[k] += evconn.v[k];
@@ -601,9 +600,9 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int PREC>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnForce<PREC>, const int &m,
-                                                                         EV_FLOAT &ev) const
+template <int EVFLAG, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnForce<EVFLAG, PREC>,
+                                                                         const int &m, EV_FLOAT &ev) const
 {
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
   const int i = d_conn_ends(m, 0), j = d_conn_ends(m, 1);
@@ -623,7 +622,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   if (volume_on && axial)
     for (int s = 0; s < 4 && d_conn_ref(m, s) >= 0; s++) {
       tension += T(d_cell_tension(d_conn_ref(m, s) >> 5));
-      evol += d_cell_e(d_conn_ref(m, s) >> 5);
+      if (EVFLAG) evol += d_cell_e(d_conn_ref(m, s) >> 5);
     }
   T dvx = T(0), dvy = T(0), dvz = T(0);
   if (damping_on) {
@@ -637,6 +636,7 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   d_connf(m, 0) = s.f.x;
   d_connf(m, 1) = s.f.y;
   d_connf(m, 2) = s.f.z;
+  if (!EVFLAG) return;    // the sub-steps: the virial's stores cost more than the force
   const double w[6] = {double(dx * s.f.x), double(dy * s.f.y), double(dz * s.f.z),
                        double(dx * s.f.y), double(dx * s.f.z), double(dy * s.f.z)};
   ev.evdwl += double(s.energy);

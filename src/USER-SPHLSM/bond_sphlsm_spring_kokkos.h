@@ -26,7 +26,7 @@ struct TagSPHLSMSpringCosines {};
 template <int EVFLAG, int PREC> struct TagSPHLSMSpringForce {};
 template <int PREC> struct TagSPHLSMConnLength {};
 template <int DIM, int PREC> struct TagSPHLSMCellVolume {};
-template <int PREC> struct TagSPHLSMConnForce {};
+template <int EVFLAG, int PREC> struct TagSPHLSMConnForce {};
 template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
 
 /* ----------------------------------------------------------------------
@@ -68,11 +68,11 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
     EV_FLOAT ev;    // without energy and virial (the sub-steps): a parallel_for, no reduction to wait for
     (*this)(tag, n, ev);
   }
-  template <int PREC>
-  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<PREC>, const int &, EV_FLOAT &) const;
-  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<PREC> tag, const int &m) const
+  template <int EVFLAG, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
+  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnForce<0, PREC> tag, const int &m) const
   {
-    EV_FLOAT ev;
+    EV_FLOAT ev;    // unused: EVFLAG 0 computes no energy or virial
     (*this)(tag, m, ev);
   }
   template <int EVFLAG, int PREC>
