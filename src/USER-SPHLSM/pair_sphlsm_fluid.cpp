@@ -614,6 +614,17 @@ void PairSPHLSMFluid::coeff(int narg, char **arg)
     error->all(FLERR, "Pair_coeff sphlsm/fluid: rho0 and c0 belong to one type at a time (pair_coeff I I ... or * *)");
 }
 
+/* ----------------------------------------------------------------------
+   type pairs the lists leave out (init_one's cutoff 0): two boundary
+   particles never interact (DBC and mDBC, phys::sph_interacts) and no other
+   style of this plugin reads their pairs (the walls are most of a dam break)
+------------------------------------------------------------------------- */
+
+static bool unlisted(int role_a, int role_b)
+{
+  return role_a == phys::ROLE_BOUNDARY && role_b == phys::ROLE_BOUNDARY;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairSPHLSMFluid::init_style()
@@ -669,7 +680,7 @@ void PairSPHLSMFluid::init_checks()
   if (comm->me == 0) utils::logmesg(lmp, "SPH-LSM: {}\n", settings_line());
   int walls = 0;    // init_one gives their pairs cutoff 0
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) walls += roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY;
+    for (int j = i; j <= atom->ntypes; j++) walls += unlisted(roles[i], roles[j]);
   if (walls && comm->me == 0)
     utils::logmesg(lmp, "SPH-LSM: boundary-boundary pairs left out of the neighbor lists ({} type pair{})\n", walls,
                    walls > 1 ? "s" : "");
@@ -681,9 +692,7 @@ double PairSPHLSMFluid::init_one(int i, int j)
 {
   if (setflag[i][j] == 0 && roles[i] != phys::ROLE_NONE && roles[j] != phys::ROLE_NONE)
     setflag[i][j] = 1;    // mixing: SPH types interact (as phys::sph_interacts says)
-  // two boundary particles never interact (DBC and mDBC, phys::sph_interacts) and no other style of this
-  // plugin reads their pairs: cutoff 0 keeps them out of the lists (the walls are most of a dam break)
-  if (roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_BOUNDARY) return 0.0;
+  if (unlisted(roles[i], roles[j])) return 0.0;    // cutoff 0 keeps the pairs out of the lists
   // mDBC: a boundary particle reaches the fluid around its ghost node; the pair loop stops at 2h
   const bool ghost_reach = mdbc && ((roles[i] == phys::ROLE_BOUNDARY && roles[j] == phys::ROLE_FLUID) ||
                                     (roles[j] == phys::ROLE_BOUNDARY && roles[i] == phys::ROLE_FLUID));

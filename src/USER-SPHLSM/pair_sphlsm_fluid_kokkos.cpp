@@ -504,7 +504,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
 
 /* ----------------------------------------------------------------------
    neigh half: block c starts at the first row whose running sum passes
-   c / nchunk of the total (block nchunk: the end)
+   c / nchunk of the total (c = nchunk: none passes the total, the end)
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
@@ -518,7 +518,7 @@ KOKKOS_INLINE_FUNCTION void PairSPHLSMFluidKokkos<DeviceType>::operator()(TagSPH
     if (d_row_work(mid) > target) hi = mid;
     else lo = mid + 1;
   }
-  d_chunk_first(c) = c == nchunk ? inum_kk : lo;
+  d_chunk_first(c) = lo;
 }
 
 /* ----------------------------------------------------------------------
