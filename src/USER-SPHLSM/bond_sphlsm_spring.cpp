@@ -460,10 +460,7 @@ template <class T, bool COMPENSATED, int DIM, bool VOL> void BondSPHLSMSpring::c
       if (h.cell_kvol[n] != 0.0) {
         const int *cc = &h.cell_conn[(size_t) NP * n];
         const T L = T(h.cell_L[n]);
-        T ext = T(0);
-        for (int a = 0, p = 0; a < NC; a++)
-          for (int b = a + 1; b < NC; b++, p++)
-            if (phys::lsm_cell_pair_kind(a, b) == 1) ext += T(len[cc[p]]) - L;
+        const T ext = phys::lsm_cell_axial_extension<T, DIM>([&](int p) { return T(len[cc[p]]); }, L);
         tension = phys::lsm_cell_volume_tension<T, DIM>(T(h.cell_kvol[n]), L, ext, e);
       }
       h.cell_tension[n] = double(tension);

@@ -436,6 +436,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cell
   flat_double(k_conn_k, d_conn_k, "sphlsm/spring:conn_k", h.conn_k);
   flat_double(k_conn_b, d_conn_b, "sphlsm/spring:conn_b", h.conn_b);
   flat_double(k_cell_L, d_cell_L, "sphlsm/spring:cell_L", h.cell_L);
+  flat_double(k_cell_kvol, d_cell_kvol, "sphlsm/spring:cell_kvol", h.cell_kvol);
   upload(k_cell_mat, d_cell_mat, "sphlsm/spring:cell_mat", ncell, [&](auto a) {
     for (int n = 0; n < ncell; n++) a(n) = h.cell_mat[n];
   });
@@ -579,12 +580,10 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
     if (broken != old) d_ivector(ibroken, owner) = int(broken);    // irreversible: bits are only ever set
   }
   T tension = T(0), e = T(0);
-  if (volume_on && !broken && d_cell_mat(n).k.k_vol != 0.0) {
-    T ext = T(0);
-    for (int a = 0, p = 0; a < NC; a++)
-      for (int b = a + 1; b < NC; b++, p++)
-        if (phys::lsm_cell_pair_kind(a, b) == 1) ext += T(d_conn_r(cc[p])) - L;
-    tension = phys::lsm_cell_volume_tension<T, DIM>(T(d_cell_mat(n).k.k_vol), L, ext, e);
+  const double kvol = d_cell_kvol(n);    // 0 in a cell broken before this cell list
+  if (volume_on && !broken && kvol != 0.0) {
+    const T ext = phys::lsm_cell_axial_extension<T, DIM>([&](int p) { return T(d_conn_r(cc[p])); }, L);
+    tension = phys::lsm_cell_volume_tension<T, DIM>(T(kvol), L, ext, e);
   }
   d_cell_tension(n) = double(tension);
   d_cell_e(n) = double(e);

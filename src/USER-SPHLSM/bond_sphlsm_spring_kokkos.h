@@ -119,12 +119,12 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   dual<int *[2]> k_conn_ends;
   dual<int *[4]> k_conn_ref;
   dual<int *> k_conn_axial, k_cell_conn, k_cell_owner, k_crow, k_centry;
-  dual<double *> k_conn_r0, k_conn_k, k_conn_b, k_cell_L;
+  dual<double *> k_conn_r0, k_conn_k, k_conn_b, k_cell_L, k_cell_kvol;
   dual<SPHLSM_NS::phys::CellMaterial *> k_cell_mat;
   typename dual<int *[2]>::t_dev d_conn_ends;
   typename dual<int *[4]>::t_dev d_conn_ref;
   typename dual<int *>::t_dev d_conn_axial, d_cell_conn, d_cell_owner, d_crow, d_centry;
-  typename dual<double *>::t_dev d_conn_r0, d_conn_k, d_conn_b, d_cell_L;
+  typename dual<double *>::t_dev d_conn_r0, d_conn_k, d_conn_b, d_cell_L, d_cell_kvol;
   typename dual<SPHLSM_NS::phys::CellMaterial *>::t_dev d_cell_mat;
   Kokkos::View<double *, DeviceType> d_conn_r, d_conne, d_cell_tension, d_cell_e;
   Kokkos::View<double *[3], DeviceType> d_connf;

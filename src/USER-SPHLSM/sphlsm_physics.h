@@ -242,7 +242,7 @@ namespace phys {
 
   /// How many lattice directions corners a and b of a cell differ in: 1 an axial edge, 2 a face diagonal
   /// (both springs), 3 a body diagonal (none).
-  SPHLSM_INLINE int lsm_cell_pair_kind(int a, int b)
+  SPHLSM_INLINE constexpr int lsm_cell_pair_kind(int a, int b)
   {
     const int diff = a ^ b;
     return (diff & 1) + ((diff >> 1) & 1) + ((diff >> 2) & 1);
@@ -250,7 +250,34 @@ namespace phys {
 
   /// Bit of the corner pair (a, b), a < b, in a cell's mask of broken springs: the pairs in the order of
   /// lsm_cell_forces' loops (a, then b > a), whether or not they are springs.
-  SPHLSM_INLINE int lsm_cell_pair_bit(int a, int b, int nc) { return a * nc - a * (a + 1) / 2 + (b - a - 1); }
+  SPHLSM_INLINE constexpr int lsm_cell_pair_bit(int a, int b, int nc)
+  {
+    return a * nc - a * (a + 1) / 2 + (b - a - 1);
+  }
+
+  /// The corner pairs (lsm_cell_pair_bit) of a cell's axial edges in the order of the pair loop: 12 of a
+  /// cube, 4 of a square (a table, so that the sums over them run without testing all 28 or 6 pairs).
+  template <int DIM> struct CellAxialPairs {
+    static constexpr int N = DIM << (DIM - 1);
+    int p[N];
+    SPHLSM_INLINE constexpr CellAxialPairs() : p()
+    {
+      int k = 0;
+      for (int a = 0; a < (1 << DIM); a++)
+        for (int b = a + 1; b < (1 << DIM); b++)
+          if (lsm_cell_pair_kind(a, b) == 1) p[k++] = lsm_cell_pair_bit(a, b, 1 << DIM);
+    }
+  };
+
+  /// The sum of a cell's axial edges' extensions r_e - L (length(p): corner pair p's length), in the pair
+  /// loop's order: the strain of the volumetric term (lsm_cell_volume_tension).
+  template <class T, int DIM, class Length> SPHLSM_INLINE T lsm_cell_axial_extension(const Length &length, T L)
+  {
+    constexpr CellAxialPairs<DIM> axial{};
+    T ext = T(0);
+    for (int k = 0; k < CellAxialPairs<DIM>::N; k++) ext += length(axial.p[k]) - L;
+    return ext;
+  }
 
   /// True if the springs of a cell (corner pairs one or two bits apart) not set in `broken` no longer join
   /// all its corners: the cell is torn in two (or more).

@@ -159,6 +159,20 @@ int main()
     for (int a = 0; a < 8; a++)
       for (int b = a + 1; b < 8; b++, bit++) order = order && lsm_cell_pair_bit(a, b, 8) == bit;
     close("pair bits in loop order", double(order), 1.0, 0.0);
+    // the axial table: the pairs one bit apart, in loop order; the extension of a cube stretched along x
+    constexpr CellAxialPairs<3> ax3{};
+    constexpr CellAxialPairs<2> ax2{};
+    int listed = 0, q = 0;
+    for (int a = 0, p = 0; a < 8; a++)
+      for (int b = a + 1; b < 8; b++, p++)
+        if (lsm_cell_pair_kind(a, b) == 1) listed += q < 12 && ax3.p[q++] == p;
+    close("axial table of a cube", double(listed), 12.0, 0.0);
+    close("axial table of a square", double(ax2.p[0] + 10 * ax2.p[1] + 100 * ax2.p[2] + 1000 * ax2.p[3]), 5410.0, 0.0);
+    double len3[28];
+    for (int a = 0, p = 0; a < 8; a++)
+      for (int b = a + 1; b < 8; b++, p++) len3[p] = (a ^ b) == 1 ? 1.1 * L : L;
+    close("axial extension of a cube stretched along x",
+          lsm_cell_axial_extension<double, 3>([&](int p) { return len3[p]; }, L), 4 * 0.1 * L, 1e-12);
   }
 
   // the cell forces are minus the gradient of its energy (central differences)
