@@ -521,15 +521,34 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     if (cell_dim == 3) launch_cell_volume<3, PREC>(evcell);
     else launch_cell_volume<2, PREC>(evcell);
   }
-  if (evflag) Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<1, PREC>>(0, nconn), *this, evconn);
-  else Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<0, PREC>>(0, nconn), *this);
+  constexpr bool on_host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename DeviceType::memory_space>::accessible;
+  if constexpr (on_host) {
+    // host threads: each block of connections adds its forces to its own per-atom sums, then one pass over
+    // the atoms adds the blocks' sums in block order (no force buffer to write and gather back)
+    nblock = typename DeviceType::execution_space().concurrency();
+    auto &sums = fblock<PREC>();
+    if ((bigint) sums.extent(0) < (bigint) nblock * ncell_atoms)
+      sums = typename std::remove_reference<decltype(sums)>::type("sphlsm/spring:fblock", (bigint) nblock * ncell_atoms);
+    if (evflag)
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnScatter<1, PREC>>(0, nblock), *this, evconn);
+    else
+      Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnScatter<0, PREC>>(0, nblock), *this);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMBlockSum<PREC>>(0, ncell_atoms), *this);
+    gather_forces = 0;
+  } else {
+    if (evflag)
+      Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<1, PREC>>(0, nconn), *this, evconn);
+    else
+      Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<0, PREC>>(0, nconn), *this);
+    gather_forces = 1;
+  }
   if (eflag_global) ev.evdwl += evcell.evdwl + evconn.evdwl;
   if (vflag_global)
     for (int k = 0; k < 6; k++) ev.v[k] += evconn.v[k];
 
-  if (evflag)
+  if (evflag && (eflag_atom || vflag_atom))
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncell_atoms), *this);
-  else
+  else if (gather_forces)
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncell_atoms), *this);
 }
 
@@ -599,29 +618,30 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
-template <int EVFLAG, int PREC>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnForce<EVFLAG, PREC>,
-                                                                         const int &m, EV_FLOAT &ev) const
+template <int PREC>
+KOKKOS_FORCEINLINE_FUNCTION typename BondSPHLSMSpringKokkos<DeviceType>::template ConnOut<PREC>
+BondSPHLSMSpringKokkos<DeviceType>::conn_force(const int m) const
 {
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
-  const int i = d_conn_ends(m, 0), j = d_conn_ends(m, 1);
+  ConnOut<PREC> c;
+  const int i = c.i = d_conn_ends(m, 0), j = c.j = d_conn_ends(m, 1);
   const bool axial = d_conn_axial(m);
   double k = d_conn_k(m), b = d_conn_b(m);
   if (ibroken >= 0) {
-    const auto c = phys::lsm_connection_constants(
+    const auto cc = phys::lsm_connection_constants(
         axial, [&](int s) { return d_conn_ref(m, s); }, [&](int n) -> const phys::CellMaterial & { return d_cell_mat(n); },
         [&](int n) { return unsigned(d_ivector(ibroken, d_cell_owner(n))); });
-    k = c.k;
-    b = c.b;
+    k = cc.k;
+    b = cc.b;
   }
-  const T dx = T(x(i, 0) - x(j, 0)), dy = T(x(i, 1) - x(j, 1)), dz = T(x(i, 2) - x(j, 2));
+  const T dx = c.dx = T(x(i, 0) - x(j, 0)), dy = c.dy = T(x(i, 1) - x(j, 1)), dz = c.dz = T(x(i, 2) - x(j, 2));
   const T r = lengths_on ? T(d_conn_r(m)) : T(Kokkos::sqrt(dx * dx + dy * dy + dz * dz));
   T tension = T(0);
-  double evol = 0.0;
+  c.evol = 0.0;    // read only where energies are tallied: the compiler drops it elsewhere
   if (volume_on && axial)
     for (int s = 0; s < 4 && d_conn_ref(m, s) >= 0; s++) {
       tension += T(d_cell_tension(d_conn_ref(m, s) >> 5));
-      if (EVFLAG) evol += d_cell_e(d_conn_ref(m, s) >> 5);
+      c.evol += d_cell_e(d_conn_ref(m, s) >> 5);
     }
   T dvx = T(0), dvy = T(0), dvz = T(0);
   if (damping_on) {
@@ -629,21 +649,82 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
     dvy = T(v(i, 1) - v(j, 1));
     dvz = T(v(i, 2) - v(j, 2));
   }
-  phys::SpringOut<T> s = {{T(0), T(0), T(0)}, T(0)};
+  c.s = {{T(0), T(0), T(0)}, T(0)};
   if (k != 0.0 || b != 0.0)    // else every share broken
-    s = phys::lsm_connection_force<T>(T(k), T(b), tension, dx, dy, dz, r, T(d_conn_r0(m)), dvx, dvy, dvz);
-  d_connf(m, 0) = s.f.x;
-  d_connf(m, 1) = s.f.y;
-  d_connf(m, 2) = s.f.z;
-  if (!EVFLAG) return;    // the sub-steps: the virial's stores cost more than the force
-  const double w[6] = {double(dx * s.f.x), double(dy * s.f.y), double(dz * s.f.z),
-                       double(dx * s.f.y), double(dx * s.f.z), double(dy * s.f.z)};
+    c.s = phys::lsm_connection_force<T>(T(k), T(b), tension, dx, dy, dz, r, T(d_conn_r0(m)), dvx, dvy, dvz);
+  return c;
+}
+
+template <class DeviceType>
+template <int PREC>
+KOKKOS_FORCEINLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::conn_tally(const int m, const ConnOut<PREC> &c,
+                                                                              EV_FLOAT &ev) const
+{
+  const auto &s = c.s;
+  const double w[6] = {double(c.dx * s.f.x), double(c.dy * s.f.y), double(c.dz * s.f.z),
+                       double(c.dx * s.f.y), double(c.dx * s.f.z), double(c.dy * s.f.z)};
   ev.evdwl += double(s.energy);
   for (int q = 0; q < 6; q++) ev.v[q] += w[q];
   // a cube has 12 axial edges, a square 4
-  if (eflag_atom_on) d_conne(m) = double(s.energy) + evol / (nc == 8 ? 12.0 : 4.0);
+  if (eflag_atom_on) d_conne(m) = double(s.energy) + c.evol / (nc == 8 ? 12.0 : 4.0);
   if (vflag_atom_on)
     for (int q = 0; q < 6; q++) d_connv(m, q) = w[q];
+}
+
+template <class DeviceType>
+template <int EVFLAG, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnForce<EVFLAG, PREC>,
+                                                                         const int &m, EV_FLOAT &ev) const
+{
+  const auto c = conn_force<PREC>(m);
+  d_connf(m, 0) = c.s.f.x;
+  d_connf(m, 1) = c.s.f.y;
+  d_connf(m, 2) = c.s.f.z;
+  if (EVFLAG) conn_tally<PREC>(m, c, ev);    // not in the sub-steps: the virial's stores cost more than the force
+}
+
+/* ----------------------------------------------------------------------
+   host threads: the connections of block blk (a contiguous share), their
+   forces added to the block's own per-atom sums in connection order
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int EVFLAG, int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMConnScatter<EVFLAG, PREC>,
+                                                                         const int &blk, EV_FLOAT &ev) const
+{
+  const int lo = int((bigint) nconn * blk / nblock), hi = int((bigint) nconn * (blk + 1) / nblock);
+  const auto &sums = fblock<PREC>();
+  const bigint base = (bigint) blk * ncell_atoms;
+  for (int m = lo; m < hi; m++) {
+    const auto c = conn_force<PREC>(m);
+    sums(base + c.i).add(c.s.f.x, c.s.f.y, c.s.f.z);
+    sums(base + c.j).add(-c.s.f.x, -c.s.f.y, -c.s.f.z);
+    if (EVFLAG) conn_tally<PREC>(m, c, ev);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   host threads: atom i's force, its blocks' sums in block order (each
+   zeroed for the next compute)
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+template <int PREC>
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMBlockSum<PREC>, const int &i) const
+{
+  const auto &sums = fblock<PREC>();
+  double fx = 0.0, fy = 0.0, fz = 0.0;
+  for (int blk = 0; blk < nblock; blk++) {
+    auto &s = sums((bigint) blk * ncell_atoms + i);
+    fx += s.x.value();
+    fy += s.y.value();
+    fz += s.z.value();
+    s = typename std::remove_reference<decltype(s)>::type();
+  }
+  f(i, 0) += fx;
+  f(i, 1) += fy;
+  f(i, 2) += fz;
 }
 
 /* ----------------------------------------------------------------------
@@ -660,13 +741,14 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   for (int p = d_crow(i); p < d_crow(i + 1); p++) {
     const int e = d_centry(p), m = e >> 1;
     const T sign = (e & 1) ? T(-1) : T(1);
-    fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));
+    if (gather_forces) fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));
     if (EVFLAG) {
       if (eflag_atom_on) d_eatom(i) += 0.5 * d_conne(m);
       if (vflag_atom_on)
         for (int k = 0; k < 6; k++) d_vatom(i, k) += 0.5 * d_connv(m, k);
     }
   }
+  if (!gather_forces) return;    // host threads: the blocks' sums (TagSPHLSMBlockSum) gave them
   f(i, 0) += fsum.x.value();
   f(i, 1) += fsum.y.value();
   f(i, 2) += fsum.z.value();

@@ -28,6 +28,8 @@ template <int PREC> struct TagSPHLSMConnLength {};
 template <int DIM, int PREC> struct TagSPHLSMCellVolume {};
 template <int EVFLAG, int PREC> struct TagSPHLSMConnForce {};
 template <int EVFLAG, int PREC> struct TagSPHLSMCellGather {};
+template <int EVFLAG, int PREC> struct TagSPHLSMConnScatter {};
+template <int PREC> struct TagSPHLSMBlockSum {};
 
 /* ----------------------------------------------------------------------
    Paper model: the bond list is turned into per-atom rows (CSR) once per
@@ -77,6 +79,14 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   }
   template <int EVFLAG, int PREC>
   KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMCellGather<EVFLAG, PREC>, const int &) const;
+  template <int EVFLAG, int PREC>
+  KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnScatter<EVFLAG, PREC>, const int &, EV_FLOAT &) const;
+  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMConnScatter<0, PREC> tag, const int &blk) const
+  {
+    EV_FLOAT ev;    // unused: EVFLAG 0 computes no energy or virial
+    (*this)(tag, blk, ev);
+  }
+  template <int PREC> KOKKOS_INLINE_FUNCTION void operator()(TagSPHLSMBlockSum<PREC>, const int &) const;
   double dt_squared_min() override;
   // public: they launch device lambdas (CUDA forbids extended lambdas in protected or private members)
   static double min_of(Kokkos::View<double *, DeviceType>, int n);
@@ -129,6 +139,33 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   Kokkos::View<double *, DeviceType> d_conn_r, d_conne, d_cell_tension, d_cell_e;
   Kokkos::View<double *[3], DeviceType> d_connf;
   Kokkos::View<double *[6], DeviceType> d_connv;
+  // host threads: per-block per-atom force sums [block * ncell_atoms + atom], in the precision's own sum
+  template <int PREC>
+  using CellSum = SPHLSM_NS::phys::Sum3<typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type,
+                                        PREC == SPHLSM_NS::PREC_KAHAN>;
+  Kokkos::View<CellSum<SPHLSM_NS::PREC_DOUBLE> *, DeviceType> d_fblock_double;
+  Kokkos::View<CellSum<SPHLSM_NS::PREC_FLOAT> *, DeviceType> d_fblock_float;
+  Kokkos::View<CellSum<SPHLSM_NS::PREC_KAHAN> *, DeviceType> d_fblock_kahan;
+  template <int PREC, class Self> KOKKOS_INLINE_FUNCTION static auto &fblock_of(Self &self)
+  {
+    if constexpr (PREC == SPHLSM_NS::PREC_DOUBLE) return self.d_fblock_double;
+    else if constexpr (PREC == SPHLSM_NS::PREC_FLOAT) return self.d_fblock_float;
+    else return self.d_fblock_kahan;
+  }
+  template <int PREC> KOKKOS_INLINE_FUNCTION auto &fblock() const { return fblock_of<PREC>(*this); }
+  template <int PREC> auto &fblock() { return fblock_of<PREC>(*this); }
+  int nblock = 0;           // blocks of connections (host threads), 0: the per-connection buffer and gather
+  int gather_forces = 1;    // the gather adds the buffer's forces (else only per-atom energy and virial)
+
+  // one connection's force on its end i (j takes minus it), from conn_force
+  template <int PREC> struct ConnOut {
+    SPHLSM_NS::phys::SpringOut<typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type> s;
+    typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type dx, dy, dz;
+    double evol;    // its cells' volumetric energies (the per-atom sums)
+    int i, j;
+  };
+  template <int PREC> KOKKOS_FORCEINLINE_FUNCTION ConnOut<PREC> conn_force(const int m) const;
+  template <int PREC> KOKKOS_FORCEINLINE_FUNCTION void conn_tally(const int m, const ConnOut<PREC> &, EV_FLOAT &) const;
   bigint cell_upload_stamp;
   int ncell_atoms;
   int lengths_on, volume_on;

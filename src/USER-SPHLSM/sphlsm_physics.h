@@ -97,6 +97,13 @@ namespace phys {
     SPHLSM_INLINE void add(T v) { sum_add<T, COMPENSATED>(s, c, v); }
     SPHLSM_INLINE T value() const { return COMPENSATED ? s + c : s; }
   };
+  /// Uncompensated: the sum alone (arrays of per-atom sums hold no unused compensation).
+  template <class T> struct Sum<T, false> {
+    T s;
+    SPHLSM_INLINE Sum() : s(T(0)) {}
+    SPHLSM_INLINE void add(T v) { s += v; }
+    SPHLSM_INLINE T value() const { return s; }
+  };
 
   template <class T, bool COMPENSATED> struct Sum3 {
     Sum<T, COMPENSATED> x, y, z;
