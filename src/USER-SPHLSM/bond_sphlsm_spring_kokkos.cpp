@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 BondSPHLSMSpringKokkos<DeviceType>::BondSPHLSMSpringKokkos(LAMMPS *lmp) :
-    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), lengths_on(0), volume_on(0), ibroken(-1)
+    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), ncatoms(0), lengths_on(0), volume_on(0), ibroken(-1)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -441,17 +441,25 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cell
     for (int n = 0; n < ncell; n++) a(n) = h.cell_mat[n];
   });
 
-  // per-atom rows, by connection then end: a fixed summation order
-  std::vector<int> count(ncell_atoms + 1, 0), row(ncell_atoms + 1, 0), entry(2 * (std::size_t) nconn);
+  // the atoms with connections (slots, in index order: the fluid around a body has none), and their rows,
+  // by connection then end: a fixed summation order
+  std::vector<int> count(ncell_atoms, 0), slot(ncell_atoms, -1), catoms;
   for (int m = 0; m < 2 * nconn; m++) count[h.conn_ends[m]]++;
-  for (int i = 0; i < ncell_atoms; i++) row[i + 1] = row[i] + count[i];
-  std::fill(count.begin(), count.end(), 0);
+  for (int i = 0; i < ncell_atoms; i++)
+    if (count[i] > 0) slot[i] = catoms.size(), catoms.push_back(i);
+  ncatoms = catoms.size();
+  std::vector<int> row(ncatoms + 1, 0), fill(ncatoms, 0), entry(2 * (std::size_t) nconn);
+  for (int q = 0; q < ncatoms; q++) row[q + 1] = row[q] + count[catoms[q]];
   for (int m = 0; m < 2 * nconn; m++) {
-    const int i = h.conn_ends[m];
-    entry[row[i] + count[i]++] = m;    // 2 (connection) + end
+    const int q = slot[h.conn_ends[m]];
+    entry[row[q] + fill[q]++] = m;    // 2 (connection) + end
   }
+  flat_int(k_catoms, d_catoms, "sphlsm/spring:catoms", catoms);
   flat_int(k_crow, d_crow, "sphlsm/spring:crow", row);
   flat_int(k_centry, d_centry, "sphlsm/spring:centry", entry);
+  upload(k_conn_slot, d_conn_slot, "sphlsm/spring:conn_slot", nconn, [&](auto a) {
+    for (int m = 0; m < nconn; m++) a(m, 0) = slot[h.conn_ends[2 * m]], a(m, 1) = slot[h.conn_ends[2 * m + 1]];
+  });
 
   if ((int) d_conn_r.extent(0) < nconn) {
     d_conn_r = Kokkos::View<double *, DeviceType>("sphlsm/spring:conn_r", nconn);
@@ -527,13 +535,13 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     // the atoms adds the blocks' sums in block order (no force buffer to write and gather back)
     nblock = typename DeviceType::execution_space().concurrency();
     auto &sums = fblock<PREC>();
-    if ((bigint) sums.extent(0) < (bigint) nblock * ncell_atoms)
-      sums = typename std::remove_reference<decltype(sums)>::type("sphlsm/spring:fblock", (bigint) nblock * ncell_atoms);
+    if ((bigint) sums.extent(0) < (bigint) nblock * ncatoms)
+      sums = typename std::remove_reference<decltype(sums)>::type("sphlsm/spring:fblock", (bigint) nblock * ncatoms);
     if (evflag)
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnScatter<1, PREC>>(0, nblock), *this, evconn);
     else
       Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnScatter<0, PREC>>(0, nblock), *this);
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMBlockSum<PREC>>(0, ncell_atoms), *this);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMBlockSum<PREC>>(0, ncatoms), *this);
     gather_forces = 0;
   } else {
     if (evflag)
@@ -547,9 +555,9 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     for (int k = 0; k < 6; k++) ev.v[k] += evconn.v[k];
 
   if (evflag && (eflag_atom || vflag_atom))
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncell_atoms), *this);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncatoms), *this);
   else if (gather_forces)
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncell_atoms), *this);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncatoms), *this);
 }
 
 template <class DeviceType>
@@ -695,11 +703,11 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 {
   const int lo = int((bigint) nconn * blk / nblock), hi = int((bigint) nconn * (blk + 1) / nblock);
   const auto &sums = fblock<PREC>();
-  const bigint base = (bigint) blk * ncell_atoms;
+  const bigint base = (bigint) blk * ncatoms;
   for (int m = lo; m < hi; m++) {
     const auto c = conn_force<PREC>(m);
-    sums(base + c.i).add(c.s.f.x, c.s.f.y, c.s.f.z);
-    sums(base + c.j).add(-c.s.f.x, -c.s.f.y, -c.s.f.z);
+    sums(base + d_conn_slot(m, 0)).add(c.s.f.x, c.s.f.y, c.s.f.z);
+    sums(base + d_conn_slot(m, 1)).add(-c.s.f.x, -c.s.f.y, -c.s.f.z);
     if (EVFLAG) conn_tally<PREC>(m, c, ev);
   }
 }
@@ -711,12 +719,13 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 
 template <class DeviceType>
 template <int PREC>
-KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMBlockSum<PREC>, const int &i) const
+KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMBlockSum<PREC>, const int &q) const
 {
   const auto &sums = fblock<PREC>();
+  const int i = d_catoms(q);
   double fx = 0.0, fy = 0.0, fz = 0.0;
   for (int blk = 0; blk < nblock; blk++) {
-    auto &s = sums((bigint) blk * ncell_atoms + i);
+    auto &s = sums((bigint) blk * ncatoms + q);
     fx += s.x.value();
     fy += s.y.value();
     fz += s.z.value();
@@ -734,11 +743,12 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
 template <class DeviceType>
 template <int EVFLAG, int PREC>
 KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSPHLSMCellGather<EVFLAG, PREC>,
-                                                                         const int &i) const
+                                                                         const int &q) const
 {
   typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
   phys::Sum3<T, PREC == PREC_KAHAN> fsum;
-  for (int p = d_crow(i); p < d_crow(i + 1); p++) {
+  const int i = d_catoms(q);
+  for (int p = d_crow(q); p < d_crow(q + 1); p++) {
     const int e = d_centry(p), m = e >> 1;
     const T sign = (e & 1) ? T(-1) : T(1);
     if (gather_forces) fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));

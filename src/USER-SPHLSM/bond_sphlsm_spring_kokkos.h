@@ -123,23 +123,25 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   typename tdual_scalar::t_dev d_eatom;
   typename tdual_virial::t_dev d_vatom;
 
-  // cell model: the connections (ends, cells holding them, constants), the cells (connection of each corner
-  // pair, material, owner), per-connection force buffers, and per-atom rows into them (2 m + end)
+  // cell model: the connections (ends, their slots, cells holding them, constants), the cells (connection of
+  // each corner pair, material, owner), per-connection force buffers, and the atoms with connections (slots
+  // q: catoms(q) the atom) with their rows into the buffers (2 m + end)
   template <class V> using dual = Kokkos::DualView<V, Kokkos::LayoutRight, DeviceType>;
-  dual<int *[2]> k_conn_ends;
+  dual<int *[2]> k_conn_ends, k_conn_slot;
   dual<int *[4]> k_conn_ref;
-  dual<int *> k_conn_axial, k_cell_conn, k_cell_owner, k_crow, k_centry;
+  dual<int *> k_conn_axial, k_cell_conn, k_cell_owner, k_crow, k_centry, k_catoms;
   dual<double *> k_conn_r0, k_conn_k, k_conn_b, k_cell_L, k_cell_kvol;
   dual<SPHLSM_NS::phys::CellMaterial *> k_cell_mat;
-  typename dual<int *[2]>::t_dev d_conn_ends;
+  typename dual<int *[2]>::t_dev d_conn_ends, d_conn_slot;
   typename dual<int *[4]>::t_dev d_conn_ref;
-  typename dual<int *>::t_dev d_conn_axial, d_cell_conn, d_cell_owner, d_crow, d_centry;
+  typename dual<int *>::t_dev d_conn_axial, d_cell_conn, d_cell_owner, d_crow, d_centry, d_catoms;
   typename dual<double *>::t_dev d_conn_r0, d_conn_k, d_conn_b, d_cell_L, d_cell_kvol;
   typename dual<SPHLSM_NS::phys::CellMaterial *>::t_dev d_cell_mat;
   Kokkos::View<double *, DeviceType> d_conn_r, d_conne, d_cell_tension, d_cell_e;
   Kokkos::View<double *[3], DeviceType> d_connf;
   Kokkos::View<double *[6], DeviceType> d_connv;
-  // host threads: per-block per-atom force sums [block * ncell_atoms + atom], in the precision's own sum
+  // host threads: per-block force sums of the atoms with connections [block * ncatoms + slot], in the
+  // precision's own sum
   template <int PREC>
   using CellSum = SPHLSM_NS::phys::Sum3<typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type,
                                         PREC == SPHLSM_NS::PREC_KAHAN>;
@@ -167,7 +169,7 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   template <int PREC> KOKKOS_FORCEINLINE_FUNCTION ConnOut<PREC> conn_force(const int m) const;
   template <int PREC> KOKKOS_FORCEINLINE_FUNCTION void conn_tally(const int m, const ConnOut<PREC> &, EV_FLOAT &) const;
   bigint cell_upload_stamp;
-  int ncell_atoms;
+  int ncell_atoms, ncatoms;    // atoms (local + ghost) when the cells were copied; of them with connections
   int lengths_on, volume_on;
   typename AT::t_int_2d_lr d_ivector;    // the atoms' integer vectors: row ibroken holds the cells' damage masks
   int ibroken;                           // that row, -1: no damage
