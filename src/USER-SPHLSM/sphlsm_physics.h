@@ -392,18 +392,17 @@ namespace phys {
     // pass 1: lengths of the springs (corner pairs one or two bits apart) and,
     // from the axial ones, the volumetric strain of the cell
     T rr[NP];
-    T extension = T(0);
     for (int a = 0, p = 0; a < NC; a++)
       for (int b = a + 1; b < NC; b++, p++) {
-        const int nbits = lsm_cell_pair_kind(a, b);
-        if (nbits > 2) continue;
+        if (lsm_cell_pair_kind(a, b) > 2) continue;
         const T dx = x[a].x - x[b].x, dy = x[a].y - x[b].y, dz = x[a].z - x[b].z;
         rr[p] = math::sqrt(dx * dx + dy * dy + dz * dz);
-        if (VOL && nbits == 1) extension += rr[p] - L;
       }
-    broken = lsm_cell_breaks<T, DIM>(broken, [&](int p) { return rr[p]; }, L, failure);
+    const auto length = [&](int p) { return rr[p]; };
+    broken = lsm_cell_breaks<T, DIM>(broken, length, L, failure);
     T fvol = T(0);    // tension along every axial edge
-    if (VOL && !broken) fvol = lsm_cell_volume_tension<T, DIM>(c.k_vol, L, extension, out.energy);
+    if (VOL && !broken)
+      fvol = lsm_cell_volume_tension<T, DIM>(c.k_vol, L, lsm_cell_axial_extension<T, DIM>(length, L), out.energy);
 
     // pass 2: spring, damping and volumetric forces along each spring
     for (int a = 0, p = 0; a < NC; a++)
