@@ -32,7 +32,7 @@ using namespace SPHLSM_NS;
 
 template <class DeviceType>
 BondSPHLSMSpringKokkos<DeviceType>::BondSPHLSMSpringKokkos(LAMMPS *lmp) :
-    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncell_atoms(0), ncatoms(0), lengths_on(0), volume_on(0), ibroken(-1)
+    BondSPHLSMSpring(lmp), csr_stamp(-1), csr_nbond(-1), ncsr(0), cell_upload_stamp(-1), ncatoms(0), lengths_on(0), volume_on(0), ibroken(-1)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -408,7 +408,7 @@ template <class DeviceType> void BondSPHLSMSpringKokkos<DeviceType>::upload_cell
   build_cells();
   build_connections();
   const auto &h = *hs;
-  ncell_atoms = atom->nlocal + atom->nghost;
+  const int ncell_atoms = atom->nlocal + atom->nghost;
 
   upload(k_conn_ends, d_conn_ends, "sphlsm/spring:conn_ends", nconn, [&](auto a) {
     for (int m = 0; m < nconn; m++) a(m, 0) = h.conn_ends[2 * m], a(m, 1) = h.conn_ends[2 * m + 1];
@@ -529,8 +529,7 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     if (cell_dim == 3) launch_cell_volume<3, PREC>(evcell);
     else launch_cell_volume<2, PREC>(evcell);
   }
-  constexpr bool on_host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename DeviceType::memory_space>::accessible;
-  if constexpr (on_host) {
+  if constexpr (block_sums) {
     // host threads: each block of connections adds its forces to its own per-atom sums, then one pass over
     // the atoms adds the blocks' sums in block order (no force buffer to write and gather back)
     nblock = typename DeviceType::execution_space().concurrency();
@@ -542,13 +541,11 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
     else
       Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnScatter<0, PREC>>(0, nblock), *this);
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMBlockSum<PREC>>(0, ncatoms), *this);
-    gather_forces = 0;
   } else {
     if (evflag)
       Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<1, PREC>>(0, nconn), *this, evconn);
     else
       Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMConnForce<0, PREC>>(0, nconn), *this);
-    gather_forces = 1;
   }
   if (eflag_global) ev.evdwl += evcell.evdwl + evconn.evdwl;
   if (vflag_global)
@@ -556,7 +553,7 @@ void BondSPHLSMSpringKokkos<DeviceType>::launch_cells(EV_FLOAT &ev)
 
   if (evflag && (eflag_atom || vflag_atom))
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<1, PREC>>(0, ncatoms), *this);
-  else if (gather_forces)
+  else if (!block_sums)
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType, TagSPHLSMCellGather<0, PREC>>(0, ncatoms), *this);
 }
 
@@ -630,9 +627,9 @@ template <int PREC>
 KOKKOS_FORCEINLINE_FUNCTION typename BondSPHLSMSpringKokkos<DeviceType>::template ConnOut<PREC>
 BondSPHLSMSpringKokkos<DeviceType>::conn_force(const int m) const
 {
-  typedef typename std::conditional<PREC == PREC_DOUBLE, double, float>::type T;
+  typedef CellReal<PREC> T;
   ConnOut<PREC> c;
-  const int i = c.i = d_conn_ends(m, 0), j = c.j = d_conn_ends(m, 1);
+  const int i = d_conn_ends(m, 0), j = d_conn_ends(m, 1);
   const bool axial = d_conn_axial(m);
   double k = d_conn_k(m), b = d_conn_b(m);
   if (ibroken >= 0) {
@@ -751,14 +748,14 @@ KOKKOS_INLINE_FUNCTION void BondSPHLSMSpringKokkos<DeviceType>::operator()(TagSP
   for (int p = d_crow(q); p < d_crow(q + 1); p++) {
     const int e = d_centry(p), m = e >> 1;
     const T sign = (e & 1) ? T(-1) : T(1);
-    if (gather_forces) fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));
+    if (!block_sums) fsum.add(sign * T(d_connf(m, 0)), sign * T(d_connf(m, 1)), sign * T(d_connf(m, 2)));
     if (EVFLAG) {
       if (eflag_atom_on) d_eatom(i) += 0.5 * d_conne(m);
       if (vflag_atom_on)
         for (int k = 0; k < 6; k++) d_vatom(i, k) += 0.5 * d_connv(m, k);
     }
   }
-  if (!gather_forces) return;    // host threads: the blocks' sums (TagSPHLSMBlockSum) gave them
+  if (block_sums) return;    // host threads: the blocks' sums (TagSPHLSMBlockSum) gave them
   f(i, 0) += fsum.x.value();
   f(i, 1) += fsum.y.value();
   f(i, 2) += fsum.z.value();

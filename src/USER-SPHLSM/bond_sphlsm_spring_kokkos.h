@@ -142,9 +142,8 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   Kokkos::View<double *[6], DeviceType> d_connv;
   // host threads: per-block force sums of the atoms with connections [block * ncatoms + slot], in the
   // precision's own sum
-  template <int PREC>
-  using CellSum = SPHLSM_NS::phys::Sum3<typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type,
-                                        PREC == SPHLSM_NS::PREC_KAHAN>;
+  template <int PREC> using CellReal = typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type;
+  template <int PREC> using CellSum = SPHLSM_NS::phys::Sum3<CellReal<PREC>, PREC == SPHLSM_NS::PREC_KAHAN>;
   Kokkos::View<CellSum<SPHLSM_NS::PREC_DOUBLE> *, DeviceType> d_fblock_double;
   Kokkos::View<CellSum<SPHLSM_NS::PREC_FLOAT> *, DeviceType> d_fblock_float;
   Kokkos::View<CellSum<SPHLSM_NS::PREC_KAHAN> *, DeviceType> d_fblock_kahan;
@@ -156,20 +155,21 @@ template <class DeviceType> class BondSPHLSMSpringKokkos : public BondSPHLSMSpri
   }
   template <int PREC> KOKKOS_INLINE_FUNCTION auto &fblock() const { return fblock_of<PREC>(*this); }
   template <int PREC> auto &fblock() { return fblock_of<PREC>(*this); }
-  int nblock = 0;           // blocks of connections (host threads), 0: the per-connection buffer and gather
-  int gather_forces = 1;    // the gather adds the buffer's forces (else only per-atom energy and virial)
+  int nblock = 0;    // blocks of connections on host threads (one a thread)
+  // host threads sum forces by blocks; GPUs write the buffer that the gather adds (with per-atom energy and virial)
+  static constexpr bool block_sums =
+      Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename DeviceType::memory_space>::accessible;
 
   // one connection's force on its end i (j takes minus it), from conn_force
   template <int PREC> struct ConnOut {
-    SPHLSM_NS::phys::SpringOut<typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type> s;
-    typename std::conditional<PREC == SPHLSM_NS::PREC_DOUBLE, double, float>::type dx, dy, dz;
+    SPHLSM_NS::phys::SpringOut<CellReal<PREC>> s;
+    CellReal<PREC> dx, dy, dz;
     double evol;    // its cells' volumetric energies (the per-atom sums)
-    int i, j;
   };
   template <int PREC> KOKKOS_FORCEINLINE_FUNCTION ConnOut<PREC> conn_force(const int m) const;
   template <int PREC> KOKKOS_FORCEINLINE_FUNCTION void conn_tally(const int m, const ConnOut<PREC> &, EV_FLOAT &) const;
   bigint cell_upload_stamp;
-  int ncell_atoms, ncatoms;    // atoms (local + ghost) when the cells were copied; of them with connections
+  int ncatoms;    // atoms (local or ghost) with connections when the cells were copied
   int lengths_on, volume_on;
   typename AT::t_int_2d_lr d_ivector;    // the atoms' integer vectors: row ibroken holds the cells' damage masks
   int ibroken;                           // that row, -1: no damage
